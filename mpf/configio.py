@@ -1,0 +1,265 @@
+"""Typed, validated loading of YAML mappings into frozen dataclasses.
+
+A config class is a frozen dataclass whose fields carry type hints and optional
+metadata: ``doc`` (one line for the README), ``unit``, and ``range=(lo, hi)``
+(inclusive; ``None`` for an open end). Supported field types: bool, int, float, str,
+``Literal[...]``, ``tuple[T, ...]`` and fixed tuples, ``X | None``, nested config
+dataclasses, ``Uniform`` (a random draw declared as ``{uniform: [lo, hi]}``) and unions
+of those (a union of dataclasses is resolved by which fields the mapping has).
+
+Errors are ``ConfigError`` with one line naming the source, the field path, the value
+and what is allowed. YAML is read with ``yaml.safe_load``: nothing is ever constructed
+from tags or evaluated.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+import typing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Mapping, TypeVar, Union
+
+import numpy as np
+import yaml
+
+T = TypeVar("T")
+
+
+class ConfigError(ValueError):
+    """A config or scenario file is malformed; the message is one line."""
+
+    def __init__(self, source: str, path: str, message: str):
+        self.source, self.path = source, path
+        where = f"{source}: {path}: " if path else f"{source}: "
+        super().__init__(where + message)
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """A scalar drawn uniformly from [lo, hi] when a scenario is resolved with a seed."""
+
+    uniform: tuple[float, float]
+
+    def __post_init__(self):
+        lo, hi = self.uniform
+        if not lo <= hi:
+            raise ValueError(f"range [{lo}, {hi}] is inverted; need lo <= hi")
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Parse a YAML file safely; raises ConfigError naming the file on any failure."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise ConfigError(str(path), "", "file not found") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(path), "", f"not valid UTF-8 (byte {exc.start})") from None
+    except OSError as exc:
+        raise ConfigError(str(path), "", f"cannot read: {exc.strerror}") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or type(exc).__name__
+        raise ConfigError(str(path), "", f"invalid YAML{line}: {problem}") from None
+
+
+def load(cls: type[T], data: Any, source: str, path: str = "") -> T:
+    """Build config dataclass ``cls`` from parsed YAML ``data`` (None means all defaults)."""
+    if data is None:
+        data = {}
+    return _convert(cls, data, source, path)
+
+
+def _describe(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (Union, types.UnionType):
+        return " or ".join(_describe(a) for a in typing.get_args(tp))
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"a list of {_describe(args[0])}"
+        return f"a list of {len(args)} ({', '.join(_describe(a) for a in args)})"
+    if tp is type(None):
+        return "null"
+    if dataclasses.is_dataclass(tp):
+        if tp is Uniform:
+            return "{uniform: [lo, hi]}"
+        return "a mapping with fields " + ", ".join(f.name for f in dataclasses.fields(tp))
+    return {float: "a number", int: "an integer", bool: "true or false",
+            str: "a string"}.get(tp, getattr(tp, "__name__", str(tp)))
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _join(path: str, name: str | int) -> str:
+    if isinstance(name, int):
+        return f"{path}[{name}]"
+    return f"{path}.{name}" if path else name
+
+
+def _convert(tp: Any, value: Any, source: str, path: str) -> Any:
+    origin = typing.get_origin(tp)
+    bad = ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+    if tp is Any:
+        return value
+    if origin in (Union, types.UnionType):
+        return _convert_union(tp, value, source, path)
+    if origin is Literal:
+        if value in typing.get_args(tp) and type(value) in {type(a) for a in typing.get_args(tp)}:
+            return value
+        raise bad
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise bad
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_convert(args[0], v, source, _join(path, i)) for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise bad
+        return tuple(_convert(a, v, source, _join(path, i)) for i, (a, v) in enumerate(zip(args, value)))
+    if dataclasses.is_dataclass(tp):
+        return _convert_dataclass(tp, value, source, path)
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+        raise bad
+    if tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        raise bad
+    if tp is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if not math.isfinite(value):
+                raise ConfigError(source, path, f"{_short(value)} is not allowed; expected a finite number")
+            return float(value)
+        raise bad
+    if tp is str:
+        if isinstance(value, str):
+            return value
+        raise bad
+    raise TypeError(f"unsupported config type {tp!r} at {path}")
+
+
+def _convert_union(tp: Any, value: Any, source: str, path: str) -> Any:
+    args = typing.get_args(tp)
+    if value is None and type(None) in args:
+        return None
+    options = [a for a in args if a is not type(None)]
+    structs = [a for a in options if dataclasses.is_dataclass(a)]
+    if isinstance(value, Mapping) and structs:
+        keys = {str(k) for k in value}
+        fitting = [s for s in structs if _fits(s, keys)]
+        if len(fitting) == 1:
+            return _convert_dataclass(fitting[0], value, source, path)
+        forms = "; ".join("{" + ", ".join(f.name for f in dataclasses.fields(s)) + "}" for s in structs)
+        raise ConfigError(source, path, f"mapping with keys {sorted(keys)} matches "
+                          f"{'no' if not fitting else 'more than one'} allowed form: {forms}")
+    for option in options:
+        if dataclasses.is_dataclass(option):
+            continue
+        try:
+            return _convert(option, value, source, path)
+        except ConfigError:
+            continue
+    raise ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+
+
+def _fits(cls: type, keys: set[str]) -> bool:
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    required = {n for n, f in fields.items() if _is_required(f)}
+    return keys <= set(fields) and required <= keys
+
+
+def _is_required(f: dataclasses.Field) -> bool:
+    return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+
+
+def _convert_dataclass(cls: type, value: Any, source: str, path: str) -> Any:
+    if not isinstance(value, Mapping):
+        raise ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(cls)}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    for key in value:
+        if key not in fields:
+            raise ConfigError(source, _join(path, str(key)),
+                              f"unknown field; allowed: {', '.join(fields)}")
+    kwargs = {}
+    for name, f in fields.items():
+        where = _join(path, name)
+        if name not in value:
+            if _is_required(f):
+                raise ConfigError(source, where, "missing required field")
+            continue
+        converted = _convert(hints[name], value[name], source, where)
+        _check_range(f, converted, source, where)
+        kwargs[name] = converted
+    try:
+        return cls(**kwargs)
+    except ValueError as exc:
+        raise ConfigError(source, path or cls.__name__, str(exc)) from None
+
+
+def _check_range(f: dataclasses.Field, value: Any, source: str, where: str) -> None:
+    bounds = f.metadata.get("range")
+    if bounds is None or value is None:
+        return
+    lo, hi = bounds
+    numbers = value.uniform if isinstance(value, Uniform) else (
+        value if isinstance(value, tuple) else (value,))
+    for number in numbers:
+        if not isinstance(number, (int, float)):
+            continue
+        if (lo is not None and number < lo) or (hi is not None and number > hi):
+            allowed = f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}]"
+            raise ConfigError(source, where, f"{_short(value)} is out of range; allowed {allowed}")
+
+
+def resolve(obj: T, rng: np.random.Generator) -> T:
+    """Replace every ``Uniform`` inside config ``obj`` by a draw from ``rng``.
+
+    Fields are visited in declaration order, so one seed gives one result.
+    """
+    if isinstance(obj, Uniform):
+        lo, hi = obj.uniform
+        return float(rng.uniform(lo, hi))
+    if isinstance(obj, tuple):
+        return tuple(resolve(v, rng) for v in obj)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        changes = {f.name: resolve(getattr(obj, f.name), rng)
+                   for f in dataclasses.fields(obj) if f.init}
+        return dataclasses.replace(obj, **changes)
+    return obj
+
+
+def field_docs(cls: type, prefix: str = "") -> list[tuple[str, str, str, str]]:
+    """Rows (field path, type, default, doc with unit) describing ``cls`` for the README."""
+    rows = []
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        name = _join(prefix, f.name)
+        tp = hints[f.name]
+        if f.default is not dataclasses.MISSING:
+            default = repr(f.default)
+        elif f.default_factory is not dataclasses.MISSING:
+            default = "(see below)" if dataclasses.is_dataclass(tp) else repr(f.default_factory())
+        else:
+            default = "required"
+        unit = f.metadata.get("unit")
+        doc = f.metadata.get("doc", "") + (f" [{unit}]" if unit else "")
+        rows.append((name, _describe(tp) if not dataclasses.is_dataclass(tp) else "mapping",
+                     default, doc))
+        if dataclasses.is_dataclass(tp) and tp is not Uniform:
+            rows.extend(field_docs(tp, name))
+    return rows
