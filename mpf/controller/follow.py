@@ -1,0 +1,120 @@
+"""Person-following controller: keep the target at a set distance straight ahead.
+
+Input is the target's position (and, when known, velocity) in base_link at a stamp;
+output is a base ``Command`` within the configured velocity and acceleration limits.
+The paper's controller holds a given x and drives y to zero with PID; we add an
+optional feed-forward of the target's own forward speed, without which a P/PI loop
+lags a walking person by metres.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from mpf.controller.pid import Pid, PidGains
+from mpf.types import Command
+
+
+@dataclass(frozen=True)
+class FollowConfig:
+    """Gains, limits and policies of the following controller."""
+
+    distance: float = field(default=1.0, metadata=dict(
+        doc="following distance kept to the target (base_link x)", unit="m", range=(0.3, 5.0)))
+    distance_pid: PidGains = field(default_factory=lambda: PidGains(kp=0.8, ki=0.1, kd=0.0, i_clamp=0.2))
+    heading_pid: PidGains = field(default_factory=lambda: PidGains(kp=1.5, ki=0.1, kd=0.05, i_clamp=0.2))
+    feedforward: float = field(default=1.0, metadata=dict(
+        doc="share of the target's forward speed added to v", range=(0.0, 1.5)))
+    max_v: float = field(default=1.2, metadata=dict(doc="forward speed limit", unit="m/s", range=(0.0, 1.3)))
+    max_w: float = field(default=1.5, metadata=dict(doc="yaw rate limit", unit="rad/s", range=(0.0, 4.0)))
+    max_acc_v: float = field(default=1.0, metadata=dict(doc="forward acceleration limit", unit="m/s^2", range=(0.01, 1.0)))
+    max_acc_w: float = field(default=2.0, metadata=dict(doc="yaw acceleration limit", unit="rad/s^2", range=(0.01, 2.0)))
+    reverse: bool = field(default=False, metadata=dict(doc="back away when the target is closer than distance"))
+    drive_bearing: float = field(default=math.radians(45.0), metadata=dict(
+        doc="drive forward only while |bearing| is below this", unit="rad", range=(0.0, math.pi)))
+    stale_after: float = field(default=0.5, metadata=dict(
+        doc="a target estimate older than this commands zero", unit="s", range=(0.0, 10.0)))
+    lost_policy: Literal["stop", "turn_to_last"] = field(default="stop", metadata=dict(
+        doc="without a target: stop, or turn in place toward the last bearing for lost_turn_time"))
+    lost_turn_time: float = field(default=3.0, metadata=dict(
+        doc="how long turn_to_last keeps turning", unit="s", range=(0.0, 60.0)))
+    lost_turn_rate: float = field(default=0.5, metadata=dict(
+        doc="yaw rate of turn_to_last", unit="rad/s", range=(0.0, 2.0)))
+
+
+@dataclass(frozen=True)
+class TargetInBase:
+    """Target position (m) and optional velocity (m/s) in base_link at ``stamp`` (s)."""
+
+    stamp: float
+    position: np.ndarray
+    velocity: np.ndarray | None = None
+
+
+class FollowController:
+    """Turns target estimates into limited base commands; one call per control cycle."""
+
+    def __init__(self, cfg: FollowConfig):
+        self.cfg = cfg
+        self._distance = Pid(cfg.distance_pid)
+        self._heading = Pid(cfg.heading_pid)
+        self.reset()
+
+    def reset(self) -> None:
+        self._distance.reset()
+        self._heading.reset()
+        self._last = Command.zero()
+        self._last_time: float | None = None
+        self._last_seen: TargetInBase | None = None
+
+    def step(self, now: float, target: TargetInBase | None) -> Command:
+        """Command at time ``now`` (s) given the latest estimate (None: no target)."""
+        dt = 0.0 if self._last_time is None else max(now - self._last_time, 0.0)
+        self._last_time = now
+        if target is not None and now - target.stamp <= self.cfg.stale_after:
+            self._last_seen = target
+            wanted = self._follow(target, dt)
+        else:
+            self._distance.reset()
+            self._heading.reset()
+            wanted = self._lost(now)
+        self._last = self._limit(wanted, dt)
+        return self._last
+
+    def _follow(self, target: TargetInBase, dt: float) -> Command:
+        cfg = self.cfg
+        x, y = float(target.position[0]), float(target.position[1])
+        bearing = math.atan2(y, x)
+        w = self._heading.step(bearing, dt)
+        v = self._distance.step(x - cfg.distance, dt)
+        if target.velocity is not None:
+            v += cfg.feedforward * float(target.velocity[0])
+        if abs(bearing) >= cfg.drive_bearing:
+            v = 0.0
+        if not cfg.reverse:
+            v = max(v, 0.0)
+        return Command(v, w)
+
+    def _lost(self, now: float) -> Command:
+        cfg, seen = self.cfg, self._last_seen
+        if cfg.lost_policy == "turn_to_last" and seen is not None and now - seen.stamp <= cfg.lost_turn_time:
+            side = math.copysign(1.0, float(seen.position[1]))
+            return Command(0.0, side * cfg.lost_turn_rate)
+        return Command.zero()
+
+    def _limit(self, wanted: Command, dt: float) -> Command:
+        cfg = self.cfg
+        v = _clip(wanted.v, -cfg.max_v if cfg.reverse else 0.0, cfg.max_v)
+        w = _clip(wanted.w, -cfg.max_w, cfg.max_w)
+        v = _clip(v, self._last.v - cfg.max_acc_v * dt, self._last.v + cfg.max_acc_v * dt)
+        w = _clip(w, self._last.w - cfg.max_acc_w * dt, self._last.w + cfg.max_acc_w * dt)
+        return Command(v, w)
+
+
+def _clip(value: float, lo: float, hi: float) -> float:
+    if not math.isfinite(value):
+        return 0.0
+    return min(max(value, lo), hi)

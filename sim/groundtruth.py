@@ -1,0 +1,103 @@
+"""Ground truth seen by the camera: visible person boxes and visible fractions.
+
+The visible box comes from the segmentation render (pixels of the person's geoms that
+the camera sees). The visible fraction divides that pixel count by the person's
+unoccluded, unclipped silhouette, rasterised from the projected convex hulls of its
+body parts, so occlusion by people or walls and leaving the image both lower it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from mpf.camera import CameraIntrinsics
+
+
+@dataclass(frozen=True)
+class PersonView:
+    """One person in one frame: box [u_tl, v_tl, u_br, v_br] (px) or None, fraction in [0, 1]."""
+
+    box: np.ndarray | None
+    visible_fraction: float
+    pixels: int
+
+
+@dataclass(frozen=True)
+class CameraPose:
+    """World pose of the optical frame: ``rotation`` (3,3) columns are the optical axes."""
+
+    position: np.ndarray
+    rotation: np.ndarray
+
+    @staticmethod
+    def from_mujoco(cam_xpos: np.ndarray, cam_xmat: np.ndarray) -> "CameraPose":
+        """From MuJoCo camera axes (x right, y up, looking along -z)."""
+        axes = cam_xmat.reshape(3, 3)
+        return CameraPose(cam_xpos.copy(), axes * np.array([1.0, -1.0, -1.0]))
+
+    def to_optical(self, points_world: np.ndarray) -> np.ndarray:
+        """(N, 3) world points -> (N, 3) optical-frame points (m)."""
+        return (points_world - self.position) @ self.rotation
+
+
+def label_image(geom_ids: np.ndarray, geom_to_person: np.ndarray) -> np.ndarray:
+    """(H, W) person index per pixel, -1 elsewhere, from (H, W) geom ids (-1 = none)."""
+    lut = np.append(geom_to_person, -1)  # index -1 maps to the appended -1
+    return lut[geom_ids]
+
+
+def visible_boxes(labels: np.ndarray, n_people: int) -> tuple[list[np.ndarray | None], np.ndarray]:
+    """Boxes (px, pixel-edge convention) and pixel counts per person from a label image."""
+    counts = np.bincount(labels.ravel() + 1, minlength=n_people + 1)[1:n_people + 1]
+    slices = ndimage.find_objects(labels + 1, max_label=n_people + 1)[1:n_people + 1]
+    boxes: list[np.ndarray | None] = []
+    for s in slices:
+        if s is None:
+            boxes.append(None)
+        else:
+            boxes.append(np.array([s[1].start, s[0].start, s[1].stop, s[0].stop], dtype=float))
+    return boxes, counts
+
+
+def silhouette_pixels(parts_world: list[np.ndarray], pose: CameraPose,
+                      k: CameraIntrinsics, near: float = 0.05) -> int:
+    """Pixel area of the union of projected convex parts, not clipped to the image."""
+    hulls = []
+    for part in parts_world:
+        opt = pose.to_optical(part)
+        opt = opt[opt[:, 2] > near]
+        if len(opt) < 3:
+            continue
+        u = k.fx * opt[:, 0] / opt[:, 2] + k.cx
+        v = k.fy * opt[:, 1] / opt[:, 2] + k.cy
+        hulls.append(cv2.convexHull(np.stack([u, v], 1).astype(np.float32)).reshape(-1, 2))
+    if not hulls:
+        return 0
+    allpts = np.concatenate(hulls)
+    lo = np.floor(allpts.min(0)).astype(int)
+    hi = np.ceil(allpts.max(0)).astype(int)
+    size = hi - lo + 1
+    if size.prod() > 64 * k.width * k.height:  # absurdly close: count hull areas
+        return int(sum(cv2.contourArea(h) for h in hulls))
+    canvas = np.zeros((size[1], size[0]), np.uint8)
+    for hull in hulls:
+        cv2.fillConvexPoly(canvas, np.round(hull - lo).astype(np.int32), 1)
+    return int(np.count_nonzero(canvas))
+
+
+def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: CameraPose,
+                 k: CameraIntrinsics) -> list[PersonView]:
+    """PersonView per person (order of ``parts``) for one frame."""
+    boxes, counts = visible_boxes(labels, len(parts))
+    views = []
+    for box, count, person_parts in zip(boxes, counts, parts):
+        if box is None:
+            views.append(PersonView(None, 0.0, 0))
+            continue
+        full = silhouette_pixels(person_parts, pose, k)
+        fraction = min(1.0, count / full) if full > 0 else 1.0
+        views.append(PersonView(box, float(fraction), int(count)))
+    return views
