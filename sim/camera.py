@@ -14,7 +14,7 @@ import cv2
 import mujoco
 import numpy as np
 
-from mpf.camera import CameraIntrinsics, CameraModel, CameraMount, d435i_intrinsics
+from mpf.camera import CameraIntrinsics, d435i_intrinsics
 
 CAMERA_NAME = "dingo/d435i_color"
 
@@ -45,8 +45,6 @@ class CameraConfig:
     fps: Literal[6, 15, 30] = field(default=15, metadata=dict(doc="frame rate", unit="Hz"))
     latency: float = field(default=0.066, metadata=dict(
         doc="delay from capture to delivery", unit="s", range=(0.0, 1.0)))
-    shadows: bool = field(default=False, metadata=dict(doc="render shadows (about 8x slower)"))
-    reflections: bool = field(default=False, metadata=dict(doc="render reflections"))
     effects: CameraEffects = field(default_factory=CameraEffects)
 
     def __post_init__(self):
@@ -76,13 +74,14 @@ def add_camera(spec: mujoco.MjSpec, body_name: str, cfg: CameraConfig) -> None:
 
 
 class Renderer:
-    """Offscreen RGB and segmentation renders of the robot camera.
+    """Offscreen RGB and segmentation renders of the robot camera (shadows only when the
+    scenario's lighting asks for them; reflections always off).
 
     ``render(data) -> (rgb (H,W,3) uint8, geom_ids (H,W) int32)``; geom id -1 is
     background or a non-geom object.
     """
 
-    def __init__(self, model: mujoco.MjModel, cfg: CameraConfig):
+    def __init__(self, model: mujoco.MjModel, cfg: CameraConfig, shadows: bool = False):
         width, height = cfg.resolution
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, height)
@@ -91,8 +90,8 @@ class Renderer:
         self._seg.enable_segmentation_rendering()
         self._camera = model.camera(CAMERA_NAME).id
         for r in (self._rgb, self._seg):
-            r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = cfg.shadows
-            r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = cfg.reflections
+            r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
+            r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
             r.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = False
         self._options = mujoco.MjvOption()
         self._options.geomgroup[:] = 0
@@ -155,8 +154,3 @@ def _horizontal_blur(image: np.ndarray, length_px: float) -> np.ndarray:
         return image
     kernel = np.full((1, length), 1.0 / length, np.float32)
     return cv2.filter2D(image, -1, kernel, borderType=cv2.BORDER_REFLECT)
-
-
-def camera_model(cfg: CameraConfig, height: float, pitch: float) -> CameraModel:
-    """The mpf CameraModel of the simulated camera (mount from the robot config)."""
-    return CameraModel(cfg.intrinsics(), CameraMount(z=height, pitch=pitch))

@@ -1,0 +1,5 @@
+import sys
+
+from mpf.cli import main
+
+sys.exit(main())

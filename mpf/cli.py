@@ -1,0 +1,58 @@
+"""The ``mpf`` command. Simulator commands import sim/ lazily, only when invoked, so
+the robot-side commands work on a machine without the simulator's dependencies."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from mpf.configio import ConfigError
+
+EXIT_BAD_INPUT = 2
+
+
+def _add_run(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("run", help="run a headless closed-loop episode in the simulator")
+    p.add_argument("scenario", nargs="?", default="default",
+                   help="built-in scenario name (sim/scenes/) or a YAML file (default: default)")
+    p.add_argument("--controller", choices=["oracle"], default="oracle",
+                   help="oracle: follow the ground-truth target position (perception-free upper bound)")
+    p.add_argument("--out", required=True, help="output folder (created; must not hold a previous run)")
+    p.add_argument("--seconds", type=float, default=None, help="sim seconds to run (default: the scenario's duration)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
+    p.add_argument("--video", action="store_true", help="also write video.mp4")
+    p.add_argument("--overwrite", action="store_true", help="replace a previous run in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_bench(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="print performance figures")
+    p.add_argument("what", choices=["sim"], help="sim: physics, rendering and real-time factor")
+    p.add_argument("--scenario", default="default")
+    p.add_argument("--seconds", type=float, default=20.0, help="sim seconds of each oracle episode")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mpf", description="Monocular person following testbed")
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_run(sub)
+    _add_bench(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "run":
+            from sim.episode import run_command
+            return run_command(args)
+        if args.command == "bench":
+            from sim.bench import bench_command
+            return bench_command(args)
+    except ConfigError as exc:
+        print(f"mpf {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,136 @@
+"""SimRobot: the simulator behind mpf's Robot interface.
+
+Sim time advances only inside ``next_frame``: physics steps between events, the base
+controller runs at its control rate, the camera captures at its frame rate (frame k at
+k / fps s) and each frame is delivered ``latency`` seconds after its capture. Every
+capture, delivered or dropped, is also recorded with its ground truth for the logs.
+"""
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+from mpf.types import Command, Frame, Odometry, Pose2D
+from sim.camera import ImageEffects, Renderer
+from sim.groundtruth import PersonView, label_image, person_views
+from sim.world import World
+
+
+@dataclass(frozen=True)
+class PersonState:
+    """A person's world pose (m, rad), velocity (m/s) and view in one frame."""
+
+    pose: Pose2D
+    velocity: np.ndarray
+    view: PersonView
+
+
+@dataclass(frozen=True)
+class Capture:
+    """Ground truth at one frame's capture time, and the image as delivered."""
+
+    stamp: float
+    seq: int
+    delivered: bool
+    robot_pose: Pose2D
+    robot_v: float
+    robot_w: float
+    odom: Odometry
+    command_sent: Command
+    command_applied: Command
+    people: tuple[PersonState, ...]
+    image: np.ndarray
+
+
+class SimRobot:
+    """Implements mpf.backends.base.Robot over a World for ``duration`` sim seconds."""
+
+    def __init__(self, world: World, seed: int, duration: float,
+                 on_tick: Callable[[World], None] | None = None):
+        self.world = world
+        cam = world.scenario.camera
+        self._timestep = world.model.opt.timestep
+        self._control_dt = 1.0 / world.scenario.robot.control_rate
+        self._frame_dt = 1.0 / cam.fps
+        self._latency = cam.latency
+        self._duration = duration
+        self._ticks = 0
+        self._seq = 0
+        self._pending: deque[tuple[float, Frame]] = deque()
+        self._captures: list[Capture] = []
+        self._on_tick = on_tick
+        self._renderer = Renderer(world.model, cam, world.scenario.arena.lighting.shadows)
+        self._effects = ImageEffects(cam.effects, cam.intrinsics(), np.random.default_rng([seed, 0xCA3]))
+        self.last_sent = Command.zero()
+
+    def now(self) -> float:
+        return self.world.time
+
+    def odometry(self) -> Odometry:
+        return self.world.robot.odometry()
+
+    def send(self, command: Command) -> None:
+        self.last_sent = command
+        self.world.robot.command(command, self.now())
+
+    def next_frame(self) -> Frame | None:
+        """Run the world until the next frame arrives; None once ``duration`` is reached."""
+        while True:
+            if self._pending and self._pending[0][0] <= self.now() + 1e-9:
+                return self._pending.popleft()[1]
+            if not self._advance():
+                return None
+
+    def drain_captures(self) -> list[Capture]:
+        """Captures recorded since the last call, in time order."""
+        out, self._captures = self._captures, []
+        return out
+
+    def close(self) -> None:
+        self.world.robot.command(Command.zero(), self.now())
+        self._renderer.close()
+
+    def _advance(self) -> bool:
+        next_control = self._ticks * self._control_dt
+        next_capture = self._seq * self._frame_dt
+        events = [next_control, next_capture]
+        if self._pending:
+            events.append(self._pending[0][0])
+        t_next = min(events)
+        if t_next > self._duration + 1e-9:
+            return False
+        self.world.step(int(round((t_next - self.now()) / self._timestep)))
+        if next_control <= self.now() + 0.5 * self._timestep:
+            self.world.update_people()
+            self.world.robot.control_step(self.now())
+            self._ticks += 1
+            if self._on_tick is not None:
+                self._on_tick(self.world)
+        if next_capture <= self.now() + 0.5 * self._timestep:
+            self._capture()
+            self._seq += 1
+        return True
+
+    def _capture(self) -> None:
+        world = self.world
+        world.update_people()
+        mujoco.mj_kinematics(world.model, world.data)
+        mujoco.mj_camlight(world.model, world.data)
+        rgb, geom_ids = self._renderer.render(world.data)
+        labels = label_image(geom_ids, world.geom_to_person)
+        views = person_views(labels, [p.convex_parts_world() for p in world.people],
+                             world.camera_pose(), world.camera.intrinsics)
+        pose, v, w = world.robot.ground_truth()
+        image = self._effects.apply(rgb, self.now(), w)
+        dropped = self._effects.dropped()
+        odom = world.robot.odometry()
+        frame = Frame(image, self.now(), self._seq, world.camera, odom)
+        if not dropped:
+            self._pending.append((self.now() + self._latency, frame))
+        people = tuple(PersonState(p.pose(), p.velocity(), view) for p, view in zip(world.people, views))
+        self._captures.append(Capture(self.now(), self._seq, not dropped, pose, v, w, odom,
+                                      self.last_sent, world.robot.applied_command, people, image))

@@ -1,0 +1,146 @@
+"""Scenario files: YAML in sim/scenes/ (or any path) validated into a frozen Scenario.
+
+A scenario is an arena, the robot and its camera, the people with their scripted
+motion, and which person the robot follows. Every error is one line naming the file,
+the field, the bad value and what is allowed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mpf.configio import ConfigError, load, read_yaml, resolve
+from sim.arenas import ArenaConfig, ArenaLayout
+from sim.camera import CameraConfig
+from sim.humans import PersonConfig
+from sim.robot import RobotConfig
+
+SCENES_DIR = Path(__file__).parent / "scenes"
+PERSON_CLEARANCE = 0.25
+"""Margin (m) kept between a person's path and any obstacle (about a body radius)."""
+
+
+@dataclass(frozen=True)
+class FollowSpec:
+    """Whom the robot follows and how closely."""
+
+    target: str = field(metadata=dict(doc="name of the person to follow"))
+    distance: float = field(default=1.0, metadata=dict(
+        doc="following distance the controller keeps", unit="m", range=(0.3, 5.0)))
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Simulation rates."""
+
+    timestep: float = field(default=0.002, metadata=dict(
+        doc="physics step", unit="s", range=(0.0005, 0.005)))
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One scenario file."""
+
+    follow: FollowSpec
+    people: tuple[PersonConfig, ...] = field(metadata=dict(doc="the people, target included"))
+    description: str = field(default="", metadata=dict(doc="what the scenario stresses"))
+    duration: float = field(default=30.0, metadata=dict(
+        doc="episode length", unit="s", range=(0.1, 3600.0)))
+    arena: ArenaConfig = field(default_factory=ArenaConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped in sim/scenes/."""
+    return sorted(p.stem for p in SCENES_DIR.glob("*.yaml"))
+
+
+def scenario_path(name_or_path: str) -> Path:
+    """A built-in name or a YAML path -> the file; unknown names list the built-ins."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        return path
+    candidate = SCENES_DIR / f"{name_or_path}.yaml"
+    if candidate.exists():
+        return candidate
+    raise ConfigError("scenario", "", f"unknown scenario {name_or_path!r}; built-in: "
+                      + ", ".join(builtin_names()))
+
+
+def load_scenario(name_or_path: str) -> tuple[Scenario, str]:
+    """Parse and validate a scenario; returns it and the source name used in errors."""
+    path = scenario_path(name_or_path)
+    source = str(path) if path.parent != SCENES_DIR else path.name
+    data = read_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(source, "", f"expected a mapping at the top level, got {type(data).__name__}")
+    scenario = load(Scenario, data, source)
+    _check_references(scenario, source)
+    return scenario, source
+
+
+def resolve_scenario(scenario: Scenario, seed: int) -> Scenario:
+    """Draw every declared random value (``{uniform: [lo, hi]}`` fields) with ``seed``."""
+    return resolve(scenario, np.random.default_rng([seed, 0x5CE]))
+
+
+def _check_references(s: Scenario, source: str) -> None:
+    names = [p.name for p in s.people]
+    for i, name in enumerate(names):
+        if name in names[:i]:
+            raise ConfigError(source, f"people[{i}].name", f"{name!r} is used twice; names must be unique")
+    if s.follow.target not in names:
+        raise ConfigError(source, "follow.target", f"{s.follow.target!r} is not a person; "
+                          f"people: {', '.join(names) or '(none)'}")
+    for i, person in enumerate(s.people):
+        if person.like is None:
+            continue
+        if person.like not in names:
+            raise ConfigError(source, f"people[{i}].like", f"{person.like!r} is not a person; "
+                              f"people: {', '.join(names)}")
+        seen, cursor = {person.name}, person
+        while cursor.like is not None:
+            if cursor.like in seen:
+                raise ConfigError(source, f"people[{i}].like",
+                                  f"{person.like!r} makes a cycle of look-alikes")
+            seen.add(cursor.like)
+            cursor = s.people[names.index(cursor.like)]
+
+
+def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
+    """Start poses and waypoints of a resolved scenario must be clear of obstacles."""
+    start = np.array([s.robot.start.x, s.robot.start.y])
+    hit = layout.contains_obstacle(start, 0.3)
+    if hit:
+        raise ConfigError(source, "robot.start", f"({start[0]:.2f}, {start[1]:.2f}) is inside {hit}")
+    for i, person in enumerate(s.people):
+        here = np.array([person.start.x, person.start.y])
+        hit = layout.contains_obstacle(here, PERSON_CLEARANCE)
+        if hit:
+            raise ConfigError(source, f"people[{i}].start",
+                              f"({here[0]:.2f}, {here[1]:.2f}) is inside {hit}")
+        for j, step in enumerate(person.path):
+            if not hasattr(step, "to"):
+                continue
+            there = np.array(step.to)
+            where = f"people[{i}].path[{j}].to"
+            hit = layout.contains_obstacle(there, PERSON_CLEARANCE)
+            if hit:
+                raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] is inside {hit}")
+            hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
+            if hit:
+                raise ConfigError(source, where, f"the walk from ({here[0]:.2f}, {here[1]:.2f}) to "
+                                  f"[{there[0]:.2f}, {there[1]:.2f}] goes through {hit}")
+            here = there
+
+
+def scenario_fields() -> list[tuple[str, str, str, str]]:
+    """README rows for every scenario field."""
+    from mpf.configio import field_docs
+    return field_docs(Scenario)
+
+

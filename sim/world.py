@@ -1,0 +1,119 @@
+"""World composition: arena + Dingo + camera + people -> one MjSpec -> MjModel, and the
+named accessors over it. Raw MuJoCo indexing of the whole world lives here (the robot
+and the people keep theirs in their own modules)."""
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mpf.camera import CameraModel
+from sim.arenas import ArenaLayout, build_arena
+from sim.base_controller import DingoBase
+from sim.camera import CAMERA_NAME, add_camera
+from sim.groundtruth import CameraPose
+from sim.humans import Person, add_person, derive_lookalike
+from sim.robot import BASE_LINK_BODY, CAMERA_LINK_BODY, add_dingo, camera_mount
+from sim.scenario import Scenario, check_geometry
+
+
+def person_appearances(scenario: Scenario, rng: np.random.Generator) -> dict:
+    """Final appearance per person name, look-alikes derived from their originals."""
+    by_name = {p.name: p for p in scenario.people}
+    done: dict = {}
+
+    def appearance_of(name: str):
+        if name not in done:
+            person = by_name[name]
+            if person.like is None:
+                done[name] = person.appearance
+            else:
+                done[name] = derive_lookalike(appearance_of(person.like), person.similarity, rng)
+        return done[name]
+
+    for person in scenario.people:
+        appearance_of(person.name)
+    return done
+
+
+class World:
+    """A compiled scene and its runtime parts. ``scenario`` must be resolved (no Uniform)."""
+
+    def __init__(self, scenario: Scenario, source: str, seed: int):
+        self.scenario = scenario
+        spec = mujoco.MjSpec()
+        spec.modelname = "mpf_world"
+        spec.option.timestep = scenario.physics.timestep
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        self.layout: ArenaLayout = build_arena(spec, scenario.arena)
+        check_geometry(scenario, self.layout, source)
+        add_dingo(spec, scenario.robot)
+        add_camera(spec, CAMERA_LINK_BODY, scenario.camera)
+        rng = np.random.default_rng([seed, 0xA99])
+        appearances = person_appearances(scenario, rng)
+        for person in scenario.people:
+            add_person(spec, person, appearances[person.name], rng)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, self.data)
+        self.robot = DingoBase(self.model, self.data, scenario.robot)
+        self.people = [Person(self.model, self.data, p) for p in scenario.people]
+        self.names = [p.name for p in scenario.people]
+        self.target_index = self.names.index(scenario.follow.target)
+        self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(scenario.robot))
+        self._camera_id = self.model.camera(CAMERA_NAME).id
+        self.geom_to_person = np.full(self.model.ngeom, -1, np.int64)
+        for index, person in enumerate(self.people):
+            self.geom_to_person[person.geom_ids()] = index
+        self._person_of_collision_geom = {int(g): i for i, p in enumerate(self.people)
+                                          for g in p.collision_geom_ids()}
+        base = self.model.body(BASE_LINK_BODY).id
+        robot_bodies = {b for b in range(self.model.nbody) if self._root_of(b) == self._root_of(base)}
+        self._robot_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in robot_bodies}
+        self.update_people()
+
+    def _root_of(self, body: int) -> int:
+        return int(self.model.body_rootid[body])
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def update_people(self) -> None:
+        """Move every person to its scripted pose at the current sim time."""
+        pose, _, _ = self.robot.ground_truth()
+        robot_xy = np.array([pose.x, pose.y])
+        for person in self.people:
+            person.update(self.time, robot_xy)
+
+    def step(self, n: int) -> None:
+        """Advance physics by ``n`` timesteps (people keep their last pose meanwhile)."""
+        if n > 0:
+            mujoco.mj_step(self.model, self.data, nstep=n)
+
+    def touching(self) -> set[int]:
+        """Indices of the people whose collision geometry touches the robot now."""
+        hit = set()
+        for c in self.data.contact[: self.data.ncon]:
+            g1, g2 = int(c.geom1), int(c.geom2)
+            if g1 in self._robot_geoms and g2 in self._person_of_collision_geom:
+                hit.add(self._person_of_collision_geom[g2])
+            elif g2 in self._robot_geoms and g1 in self._person_of_collision_geom:
+                hit.add(self._person_of_collision_geom[g1])
+        return hit
+
+    def people_xy(self) -> np.ndarray:
+        """(P, 2) world positions of the people (m)."""
+        return np.array([[p.pose().x, p.pose().y] for p in self.people]).reshape(-1, 2)
+
+    def camera_pose(self) -> CameraPose:
+        """World pose of the camera's optical frame now."""
+        return CameraPose.from_mujoco(self.data.cam_xpos[self._camera_id],
+                                      self.data.cam_xmat[self._camera_id])
+
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo warning counters that fired (name -> count)."""
+        out = {}
+        for i, w in enumerate(self.data.warning):
+            if w.number > 0:
+                out[mujoco.mjtWarning(i).name] = int(w.number)
+        return out

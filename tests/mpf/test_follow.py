@@ -1,0 +1,73 @@
+import math
+
+import numpy as np
+import pytest
+
+from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
+from mpf.controller.pid import Pid, PidGains
+
+
+def run(controller, targets, dt=0.05):
+    out = []
+    for i, target in enumerate(targets):
+        out.append(controller.step(i * dt, target(i * dt) if target else None))
+    return out
+
+
+def test_pid_integral_is_clamped():
+    pid = Pid(PidGains(kp=0.0, ki=1.0, i_clamp=0.2))
+    for _ in range(100):
+        value = pid.step(1.0, 0.1)
+    assert value == pytest.approx(0.2)
+
+
+def test_drives_toward_a_far_target_and_turns_toward_it():
+    ctl = FollowController(FollowConfig())
+    cmds = run(ctl, [lambda t: TargetInBase(t, np.array([3.0, 0.5]))] * 60)
+    assert cmds[-1].v > 0.5 and cmds[-1].w > 0.0
+
+
+def test_commands_respect_velocity_and_acceleration_limits():
+    cfg = FollowConfig(max_v=0.8, max_w=1.0, max_acc_v=1.0, max_acc_w=2.0)
+    ctl = FollowController(cfg)
+    cmds = run(ctl, [lambda t: TargetInBase(t, np.array([8.0, 4.0]), np.array([3.0, 0.0]))] * 100)
+    v = np.array([c.v for c in cmds]); w = np.array([c.w for c in cmds])
+    assert v.max() <= 0.8 + 1e-9 and np.abs(w).max() <= 1.0 + 1e-9
+    assert np.abs(np.diff(v)).max() <= 1.0 * 0.05 + 1e-9
+    assert np.abs(np.diff(w)).max() <= 2.0 * 0.05 + 1e-9
+
+
+def test_no_forward_motion_when_target_is_beside_or_too_close():
+    ctl = FollowController(FollowConfig())
+    beside = run(ctl, [lambda t: TargetInBase(t, np.array([0.5, 2.0]))] * 40)
+    assert all(c.v == 0.0 for c in beside)
+    ctl.reset()
+    close = run(ctl, [lambda t: TargetInBase(t, np.array([0.6, 0.0]))] * 40)
+    assert all(c.v == 0.0 for c in close)
+
+
+def test_stale_estimate_ramps_to_zero():
+    ctl = FollowController(FollowConfig(stale_after=0.5))
+    fresh = run(ctl, [lambda t: TargetInBase(t, np.array([3.0, 0.0]))] * 40)
+    assert fresh[-1].v > 0.5
+    frozen = TargetInBase(1.95, np.array([3.0, 0.0]))
+    later = [ctl.step(2.0 + 0.05 * i, frozen) for i in range(40)]
+    stale_from = next(i for i in range(40) if 2.0 + 0.05 * i - 1.95 > 0.5)
+    assert later[stale_from].v < later[stale_from - 1].v
+    assert later[-1] .v == 0.0 and later[-1].w == 0.0
+
+
+def test_lost_policy_turns_toward_last_bearing_then_stops():
+    cfg = FollowConfig(lost_policy="turn_to_last", lost_turn_time=1.0, lost_turn_rate=0.5)
+    ctl = FollowController(cfg)
+    ctl.step(0.0, TargetInBase(0.0, np.array([2.0, -1.0])))
+    turning = [ctl.step(0.05 * i, None) for i in range(1, 15)]
+    assert turning[-1].w == pytest.approx(-0.5)
+    stopped = [ctl.step(1.0 + 0.05 * i, None) for i in range(1, 30)]
+    assert stopped[-1].w == 0.0
+
+
+def test_non_finite_estimates_never_produce_non_finite_commands():
+    ctl = FollowController(FollowConfig())
+    cmds = run(ctl, [lambda t: TargetInBase(t, np.array([math.nan, 0.0]))] * 5)
+    assert all(math.isfinite(c.v) and math.isfinite(c.w) for c in cmds)
