@@ -7,7 +7,9 @@ capture, delivered or dropped, is also recorded with its ground truth for the lo
 """
 from __future__ import annotations
 
+import time
 from collections import deque
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Callable
 
@@ -66,6 +68,19 @@ class SimRobot:
         self._renderer = Renderer(world.model, cam, world.scenario.arena.lighting.shadows)
         self._effects = ImageEffects(cam.effects, cam.intrinsics(), np.random.default_rng([seed, 0xCA3]))
         self.last_sent = Command.zero()
+        self.seconds = {"physics": 0.0, "render": 0.0, "groundtruth": 0.0, "effects": 0.0}
+        """Wall time (s) spent in each part of the simulation, for profiling."""
+
+    @contextmanager
+    def _timed(self, part: str):
+        start = time.perf_counter()
+        yield
+        self.seconds[part] += time.perf_counter() - start
+
+    def ms_per_frame(self) -> dict[str, float]:
+        """Mean wall milliseconds per captured frame of each simulation part."""
+        frames = max(self._seq, 1)
+        return {k: round(1000.0 * v / frames, 3) for k, v in self.seconds.items()}
 
     def now(self) -> float:
         return self.world.time
@@ -103,10 +118,12 @@ class SimRobot:
         t_next = min(events)
         if t_next > self._duration + 1e-9:
             return False
-        self.world.step(int(round((t_next - self.now()) / self._timestep)))
+        with self._timed("physics"):
+            self.world.step(int(round((t_next - self.now()) / self._timestep)))
         if next_control <= self.now() + 0.5 * self._timestep:
-            self.world.update_people()
-            self.world.robot.control_step(self.now())
+            with self._timed("physics"):
+                self.world.update_people()
+                self.world.robot.control_step(self.now())
             self._ticks += 1
             if self._on_tick is not None:
                 self._on_tick(self.world)
@@ -117,16 +134,19 @@ class SimRobot:
 
     def _capture(self) -> None:
         world = self.world
-        world.update_people()
-        mujoco.mj_kinematics(world.model, world.data)
-        mujoco.mj_camlight(world.model, world.data)
-        rgb, geom_ids = self._renderer.render(world.data)
-        labels = label_image(geom_ids, world.geom_to_person)
-        views = person_views(labels, [p.convex_parts_world() for p in world.people],
-                             world.camera_pose(), world.camera.intrinsics)
+        with self._timed("render"):
+            world.update_people()
+            mujoco.mj_kinematics(world.model, world.data)
+            mujoco.mj_camlight(world.model, world.data)
+            rgb, geom_ids = self._renderer.render(world.data)
+        with self._timed("groundtruth"):
+            labels = label_image(geom_ids, world.geom_to_person)
+            views = person_views(labels, [p.convex_parts_world() for p in world.people],
+                                 world.camera_pose(), world.camera.intrinsics)
         pose, v, w = world.robot.ground_truth()
-        image = self._effects.apply(rgb, self.now(), w)
-        dropped = self._effects.dropped()
+        with self._timed("effects"):
+            image = self._effects.apply(rgb, self.now(), w)
+            dropped = self._effects.dropped()
         odom = world.robot.odometry()
         frame = Frame(image, self.now(), self._seq, world.camera, odom)
         if not dropped:

@@ -93,17 +93,21 @@ class Renderer:
             r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
             r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
             r.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = False
-        self._options = mujoco.MjvOption()
-        self._options.geomgroup[:] = 0
-        self._options.geomgroup[2] = 1  # visual geoms only
+        self._options = mujoco.MjvOption()  # geom groups 0-2 shown, collision group 3 hidden
 
-    def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    def render_rgb(self, data: mujoco.MjData) -> np.ndarray:
+        """(H, W, 3) uint8 RGB image."""
         self._rgb.update_scene(data, self._camera, self._options)
-        rgb = self._rgb.render()
+        return self._rgb.render()
+
+    def render_geom_ids(self, data: mujoco.MjData) -> np.ndarray:
+        """(H, W) int32 geom id seen at each pixel, -1 for background or non-geoms."""
         self._seg.update_scene(data, self._camera, self._options)
         seg = self._seg.render()
-        ids = np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1)
-        return rgb, ids.astype(np.int32)
+        return np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1).astype(np.int32)
+
+    def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        return self.render_rgb(data), self.render_geom_ids(data)
 
     def close(self) -> None:
         self._rgb.close()

@@ -127,7 +127,8 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     summary = {"scenario": scenario_name, "source": source, "seed": seed, "controller": "oracle",
                "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
                "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
-               **metrics.summary(), "mujoco_warnings": world.warnings(),
+               **metrics.summary(), "sim_ms_per_frame": robot.ms_per_frame(),
+               "mujoco_warnings": world.warnings(),
                "rejected_commands": world.robot.rejected_commands}
     write_json_atomic(out / "metrics.json", summary)
     return summary

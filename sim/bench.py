@@ -1,0 +1,76 @@
+"""`mpf bench sim`: physics rate, render cost and real-time factor of the simulator.
+
+Figures are medians of repeated measurements in one run; the real-time factor is
+measured in child processes pinned to one core (1 render thread) and to two cores.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from mpf.types import Command
+from sim.camera import Renderer
+from sim.scenario import load_scenario, resolve_scenario
+from sim.world import World
+
+
+def physics_steps_per_second(world: World, steps: int = 5000) -> float:
+    world.robot.command(Command(0.5, 0.3), world.time)
+    start = time.perf_counter()
+    for _ in range(steps // 10):
+        world.robot.control_step(world.time)
+        world.step(10)
+    return steps / (time.perf_counter() - start)
+
+
+def render_ms(world: World, repeats: int = 40) -> tuple[float, float]:
+    """Median ms of one RGB and of one segmentation render of the robot camera."""
+    renderer = Renderer(world.model, world.scenario.camera, world.scenario.arena.lighting.shadows)
+    rgb_times, seg_times = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        renderer.render_rgb(world.data)
+        t1 = time.perf_counter()
+        renderer.render_geom_ids(world.data)
+        seg_times.append(time.perf_counter() - t1)
+        rgb_times.append(t1 - t0)
+    renderer.close()
+    return 1000 * float(np.median(rgb_times)), 1000 * float(np.median(seg_times))
+
+
+def episode_rtf(scenario: str, seconds: float, cores: list[int]) -> dict:
+    """Run an oracle episode in a child process pinned to ``cores``; its metrics."""
+    env = dict(os.environ, LP_NUM_THREADS=str(len(cores)), OMP_NUM_THREADS="1")
+    with tempfile.TemporaryDirectory() as out:
+        code = ("import os, sys; os.sched_setaffinity(0, %r); from mpf.cli import main; "
+                "sys.exit(main(['run', %r, '--seconds', %r, '--out', %r, '--quiet']))"
+                % (set(cores), scenario, str(seconds), out))
+        subprocess.run([sys.executable, "-c", code], env=env, check=True, stdout=subprocess.DEVNULL)
+        return json.loads((Path(out) / "metrics.json").read_text())
+
+
+def bench_command(args: argparse.Namespace) -> int:
+    scenario, source = load_scenario(args.scenario)
+    world = World(resolve_scenario(scenario, 0), source, 0)
+    cam = scenario.camera
+    print(f"scenario {args.scenario}: {cam.resolution[0]}x{cam.resolution[1]} at {cam.fps} Hz, "
+          f"{len(scenario.people)} people, {world.model.ngeom} geoms, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
+    rates = [physics_steps_per_second(world) for _ in range(3)]
+    print(f"physics: {np.median(rates):,.0f} steps/s (timestep {world.model.opt.timestep} s, "
+          f"{np.median(rates) * world.model.opt.timestep:.0f}x real time without rendering)")
+    rgb, seg = render_ms(world)
+    print(f"render: RGB {rgb:.1f} ms/frame, segmentation {seg:.1f} ms/frame (median of 40)")
+    for label, cores in (("1 thread, 1 core ", [0]), ("2 threads, 2 cores", [0, 1])):
+        m = episode_rtf(args.scenario, args.seconds, cores)
+        parts = ", ".join(f"{k} {v:.1f}" for k, v in m["sim_ms_per_frame"].items())
+        print(f"oracle episode, {label}: real-time factor {m['real_time_factor']:.2f} "
+              f"({m['sim_seconds']:.0f} sim s in {m['wall_seconds']:.1f} s; ms/frame: {parts})")
+    return 0
