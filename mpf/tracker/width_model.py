@@ -1,0 +1,136 @@
+"""Width-based observation model: a person box -> a ground position with covariance.
+
+The person is a vertical cylinder of known width ``r`` (paper sec. "Width-based People
+Tracking" and appendix A). Two range models are offered:
+
+* ``flat`` (paper eq. 1): depth ``z = fx r / (u_br - u_tl)`` and lateral offset
+  ``x = z (u_c - c_x) / fx`` in the camera frame, with ``u_c`` the box centre column.
+  It treats the person as a flat board of width r facing the camera, so it reads the
+  depth of the silhouette's tangent points, short of the centre by about r^2/(8 z)
+  (4 % at 1 m, 16 % at 0.5 m) and more off-axis.
+* ``cylinder``: the exact inverse for a vertical cylinder of diameter r seen by a level
+  camera. The box edges are the tangent rays at bearings ``a_l, a_r``
+  (``tan a = (u - c_x) / fx``); the centre lies on the bisector bearing at range
+  ``(r / 2) / sin((a_r - a_l) / 2)``. It equals eq. 1 to first order in r / z.
+
+The camera-frame point (lateral, depth) is lifted to 3-D through the box centre row
+(exact for a level camera, an approximation when the camera is pitched), moved to
+base_link through the mount and to odom through the odometry pose. Because the
+processed measurement is an odom position, the Kalman filter's H = [I 0] is linear.
+
+Noise (``noise = "range"``, first-order propagation, uncorrelated terms): with range d
+along the bearing, the radial variance is ``(d^2 s_w / (fx r))^2 + (d s_rel)^2`` (box
+width pixel noise s_w, relative spread s_rel of people's true width) and the tangential
+variance is ``(d s_u / fx)^2`` (box centre pixel noise s_u). The ellipse is aligned with
+the line of sight. ``noise = "constant"`` uses the reference code's diagonal R.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from mpf.camera import CameraModel
+from mpf.tracker.geometry import base_to_odom, rotation2d
+from mpf.types import Pose2D
+
+
+@dataclass(frozen=True)
+class WidthObservationConfig:
+    """Person-width observation model and its measurement noise."""
+
+    real_width: float = field(default=0.55, metadata=dict(
+        doc="assumed body width r of every person (reference code: 0.55)", unit="m",
+        range=(0.1, 2.0)))
+    range_model: Literal["cylinder", "flat"] = field(default="cylinder", metadata=dict(
+        doc="cylinder: exact silhouette inverse of a vertical cylinder of diameter r; "
+            "flat: paper eq. 1, z = fx r / box width"))
+    noise: Literal["range", "constant"] = field(default="range", metadata=dict(
+        doc="range: covariance grows with range from the pixel and width noises below; "
+            "constant: diag(constant_var, constant_var) in base_link (reference code)"))
+    width_px_std: float = field(default=4.0, metadata=dict(
+        doc="std of the box width (range noise)", unit="px", range=(0.0, None)))
+    center_px_std: float = field(default=3.0, metadata=dict(
+        doc="std of the box centre column (range noise)", unit="px", range=(0.0, None)))
+    width_rel_std: float = field(default=0.05, metadata=dict(
+        doc="relative std of people's true width around real_width (range noise)",
+        range=(0.0, 1.0)))
+    constant_var: float = field(default=0.5, metadata=dict(
+        doc="variance per axis for noise = constant (reference code: 0.5)", unit="m^2",
+        range=(1e-6, None)))
+    side_margin: float | None = field(default=None, metadata=dict(
+        doc="ignore boxes reaching within this distance of the image's left or right side "
+            "(their width is truncated, so the range reads too far); null keeps every box "
+            "(paper)", unit="px", range=(0.0, None)))
+
+
+@dataclass(frozen=True)
+class GroundMeasurement:
+    """A processed measurement: person ground position in odom with its covariance.
+
+    position : (2,) m, odom frame.  cov : (2, 2) m^2, odom frame.
+    """
+
+    position: np.ndarray
+    cov: np.ndarray
+
+
+def camera_point(box: np.ndarray, camera: CameraModel,
+                 cfg: WidthObservationConfig) -> tuple[float, float]:
+    """(4,) box -> person centre (lateral x, depth z) in the optical frame's x-z plane (m).
+
+    Raises ValueError for a box of non-positive width.
+    """
+    u_tl, _, u_br, _ = (float(v) for v in box)
+    if not u_br > u_tl:
+        raise ValueError(f"box {box} has non-positive width")
+    k = camera.intrinsics
+    r = cfg.real_width
+    if cfg.range_model == "flat":
+        z = k.fx * r / (u_br - u_tl)
+        return z * ((u_tl + u_br) / 2 - k.cx) / k.fx, z
+    left = math.atan((u_tl - k.cx) / k.fx)
+    right = math.atan((u_br - k.cx) / k.fx)
+    rng = (r / 2) / math.sin((right - left) / 2)
+    bearing = (left + right) / 2
+    return rng * math.sin(bearing), rng * math.cos(bearing)
+
+
+def range_cov(x: float, z: float, camera: CameraModel,
+              cfg: WidthObservationConfig) -> np.ndarray:
+    """(2, 2) ``noise = "range"`` covariance (m^2) of the optical-frame (x, z) point."""
+    fx = camera.intrinsics.fx
+    d = math.hypot(x, z)
+    radial = (d * d * cfg.width_px_std / (fx * cfg.real_width)) ** 2 + (d * cfg.width_rel_std) ** 2
+    tangential = (d * cfg.center_px_std / fx) ** 2
+    # the line of sight is the unit vector (x, z) / d; its normal in the x-z plane is (z, -x) / d
+    axes = np.array([[x, z], [z, -x]]).T / d
+    return axes @ np.diag([radial, tangential]) @ axes.T
+
+
+def _optical_xz_to_base_xy(camera: CameraModel) -> np.ndarray:
+    """(2, 2) linear map from optical (x, z) offsets to base_link (x, y) offsets."""
+    axes = camera.optical_to_base(np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]))
+    return (axes - camera.mount.translation())[:, :2].T
+
+
+def measure_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
+                cfg: WidthObservationConfig) -> GroundMeasurement:
+    """(4,) box seen by ``camera`` with base_link at ``pose`` -> odom ground measurement.
+
+    With ``noise = "constant"`` the covariance is isotropic, hence the same in every frame.
+    """
+    x, z = camera_point(box, camera, cfg)
+    v_c = (float(box[1]) + float(box[3])) / 2
+    k = camera.intrinsics
+    optical = np.array([x, z * (v_c - k.cy) / k.fy, z])
+    base_xy = camera.optical_to_base(optical)[0, :2]
+    if cfg.noise == "constant":
+        cov_base = np.eye(2) * cfg.constant_var
+    else:
+        m = _optical_xz_to_base_xy(camera)
+        cov_base = m @ range_cov(x, z, camera, cfg) @ m.T
+    rot = rotation2d(pose.yaw)
+    return GroundMeasurement(base_to_odom(base_xy, pose)[0], rot @ cov_base @ rot.T)
