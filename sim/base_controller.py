@@ -111,9 +111,11 @@ class DingoBase:
         """(3,) world position of base_link (m)."""
         return self._data.qpos[self._qpos:self._qpos + 3].copy()
 
-    def footprint_polygon(self) -> np.ndarray:
-        """(4, 2) world xy corners (m) of the chassis footprint, counter-clockwise."""
-        pose, _, _ = self.ground_truth()
+    def footprint_polygon(self, pose: Pose2D | None = None) -> np.ndarray:
+        """(4, 2) world xy corners (m) of the chassis footprint at ``pose`` (default: now),
+        counter-clockwise."""
+        if pose is None:
+            pose, _, _ = self.ground_truth()
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         return self._footprint @ np.array([[c, s], [-s, c]]) + [pose.x, pose.y]
 

@@ -70,16 +70,15 @@ class VideoOverlay:
     def write(self, c: Capture) -> None:
         image = c.image.copy()
         world = self.world
+        people = [(np.array([p.pose.x, p.pose.y]), 0.25, person_colour(i), i == world.target_index)
+                  for i, p in enumerate(c.people)]
+        inset(image, self.topdown.draw(np.array([c.robot_pose.x, c.robot_pose.y]), c.robot_pose.yaw,
+                                       world.robot.footprint_polygon(c.robot_pose), people))
         for i, (name, person) in enumerate(zip(world.names, c.people)):
             if person.view.box is not None:
                 tag = "target " if i == world.target_index else ""
                 draw_box(image, person.view.box, person_colour(i),
                          f"{tag}{i}:{name} {person.view.visible_fraction:.2f}")
-        people = [(np.array([p.pose.x, p.pose.y]), 0.25, person_colour(i), i == world.target_index)
-                  for i, p in enumerate(c.people)]
-        panel = self.topdown.draw(np.array([c.robot_pose.x, c.robot_pose.y]), c.robot_pose.yaw,
-                                  world.robot.footprint_polygon(), people)
-        inset(image, panel)
         draw_text(image, [f"t {c.stamp:6.2f} s  frame {c.seq}{'' if c.delivered else ' DROPPED'}",
                           f"cmd v {c.command_sent.v:+.2f} w {c.command_sent.w:+.2f}"])
         self.writer.write(image)
@@ -101,7 +100,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
 
     def on_tick(w: World) -> None:
         pose, _, _ = w.robot.ground_truth()
-        metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), w.touching())
+        metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), *w.touching())
 
     robot = SimRobot(world, seed, duration, on_tick)
     follower = OracleFollower(world)
@@ -147,7 +146,7 @@ def _record(robot: SimRobot, world: World, log: CsvLog, metrics: FollowMetrics,
 
 def print_metrics(summary: dict) -> None:
     keys = ("scenario", "seed", "sim_seconds", "wall_seconds", "real_time_factor", "frames",
-            "collisions", "min_person_distance_m", "mean_follow_distance_error_m",
+            "collisions", "obstacle_contacts", "min_person_distance_m", "mean_follow_distance_error_m",
             "following_rate", "target_visible_ratio")
     width = max(len(k) for k in keys)
     for key in keys:

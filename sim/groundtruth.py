@@ -52,7 +52,7 @@ def label_image(geom_ids: np.ndarray, geom_to_person: np.ndarray) -> np.ndarray:
 def visible_boxes(labels: np.ndarray, n_people: int) -> tuple[list[np.ndarray | None], np.ndarray]:
     """Boxes (px, pixel-edge convention) and pixel counts per person from a label image."""
     counts = np.bincount(labels.ravel() + 1, minlength=n_people + 1)[1:n_people + 1]
-    slices = ndimage.find_objects(labels + 1, max_label=n_people + 1)[1:n_people + 1]
+    slices = ndimage.find_objects(labels + 1, max_label=n_people)  # label k + 1 is person k
     boxes: list[np.ndarray | None] = []
     for s in slices:
         if s is None:

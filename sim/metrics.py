@@ -27,17 +27,23 @@ class FollowMetrics:
     distance_errors: list[float] = field(default_factory=list)
     min_person_distance: float = math.inf
     collisions: int = 0
+    obstacle_contacts: int = 0
     path_length: float = 0.0
     _touching: set[int] = field(default_factory=set)
+    _on_obstacle: bool = False
     _last_xy: np.ndarray | None = None
 
-    def on_tick(self, robot_xy: np.ndarray, people_xy: np.ndarray, touching: set[int]) -> None:
-        """Control-rate update: distances, path length, and contact onsets per person."""
+    def on_tick(self, robot_xy: np.ndarray, people_xy: np.ndarray, touching: set[int],
+                on_obstacle: bool) -> None:
+        """Control-rate update: distances, path length, contact onsets per person and
+        with walls or furniture."""
         if len(people_xy):
             d = np.linalg.norm(people_xy - robot_xy, axis=1)
             self.min_person_distance = min(self.min_person_distance, float(d.min()))
         self.collisions += len(touching - self._touching)
         self._touching = set(touching)
+        self.obstacle_contacts += int(on_obstacle and not self._on_obstacle)
+        self._on_obstacle = on_obstacle
         if self._last_xy is not None:
             self.path_length += float(np.linalg.norm(robot_xy - self._last_xy))
         self._last_xy = np.array(robot_xy, float)
@@ -60,6 +66,7 @@ class FollowMetrics:
             "frames": self.frames,
             "frames_delivered": self.delivered,
             "collisions": self.collisions,
+            "obstacle_contacts": self.obstacle_contacts,
             "min_person_distance_m": round(self.min_person_distance, 4) if math.isfinite(self.min_person_distance) else None,
             "mean_follow_distance_error_m": round(float(errors.mean()), 4),
             "median_follow_distance_error_m": round(float(np.median(errors)), 4),

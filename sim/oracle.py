@@ -30,6 +30,8 @@ class OracleFollower:
 
     def step(self) -> Command:
         world = self.world
+        if world.time < world.scenario.follow.start_after:
+            return Command.zero()
         robot, _, _ = world.robot.ground_truth()
         target = world.people[world.target_index]
         pose = target.pose()

@@ -29,6 +29,8 @@ class FollowSpec:
     target: str = field(metadata=dict(doc="name of the person to follow"))
     distance: float = field(default=1.0, metadata=dict(
         doc="following distance the controller keeps", unit="m", range=(0.3, 5.0)))
+    start_after: float = field(default=0.0, metadata=dict(
+        doc="the robot holds still (zero command) until this time", unit="s", range=(0.0, 3600.0)))
 
 
 @dataclass(frozen=True)

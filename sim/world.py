@@ -51,7 +51,7 @@ class World:
         rng = np.random.default_rng([seed, 0xA99])
         appearances = person_appearances(scenario, rng)
         for person in scenario.people:
-            add_person(spec, person, appearances[person.name], rng)
+            add_person(spec, person, appearances[person.name])
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
@@ -69,6 +69,9 @@ class World:
         base = self.model.body(BASE_LINK_BODY).id
         robot_bodies = {b for b in range(self.model.nbody) if self._root_of(b) == self._root_of(base)}
         self._robot_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in robot_bodies}
+        self._obstacle_geoms = {g for g in range(self.model.ngeom)
+                                if self.model.geom(g).name.startswith("arena/")
+                                and self.model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE}
         self.update_people()
 
     def _root_of(self, body: int) -> int:
@@ -90,16 +93,19 @@ class World:
         if n > 0:
             mujoco.mj_step(self.model, self.data, nstep=n)
 
-    def touching(self) -> set[int]:
-        """Indices of the people whose collision geometry touches the robot now."""
-        hit = set()
+    def touching(self) -> tuple[set[int], bool]:
+        """(indices of the people touching the robot, whether it touches a wall or furniture)."""
+        people, obstacle = set(), False
         for c in self.data.contact[: self.data.ncon]:
             g1, g2 = int(c.geom1), int(c.geom2)
-            if g1 in self._robot_geoms and g2 in self._person_of_collision_geom:
-                hit.add(self._person_of_collision_geom[g2])
-            elif g2 in self._robot_geoms and g1 in self._person_of_collision_geom:
-                hit.add(self._person_of_collision_geom[g1])
-        return hit
+            if g2 in self._robot_geoms:
+                g1, g2 = g2, g1
+            if g1 not in self._robot_geoms:
+                continue
+            if g2 in self._person_of_collision_geom:
+                people.add(self._person_of_collision_geom[g2])
+            obstacle |= g2 in self._obstacle_geoms
+        return people, obstacle
 
     def people_xy(self) -> np.ndarray:
         """(P, 2) world positions of the people (m)."""
