@@ -143,12 +143,13 @@ class ImageEffects:
         return image
 
     def _update_gain(self, image: np.ndarray, stamp: float) -> float:
+        """Gain for this frame: the previous one, moved toward 110 grey levels of mean
+        brightness with a 0.5 s time constant."""
         dt = 0.0 if self._last_stamp is None else stamp - self._last_stamp
         self._last_stamp = stamp
         mean = float(image.mean()) * self._gain + 1e-3
         wanted = min(max(self._gain * 110.0 / mean, 0.25), 4.0)
-        alpha = 1.0 - math.exp(-dt / 0.5) if dt > 0 else 1.0
-        self._gain += alpha * (wanted - self._gain)
+        self._gain += (1.0 - math.exp(-dt / 0.5)) * (wanted - self._gain)
         return self._gain
 
 

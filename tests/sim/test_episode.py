@@ -1,0 +1,146 @@
+"""`mpf run`: outputs, determinism, bad scenarios, and a run killed mid-way."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+from mpf.cli import main
+from sim.episode import groundtruth_columns
+from sim.scenario import SCENES_DIR
+from tests.sim import scenes
+
+
+def run(args) -> int:
+    return main(["run", *map(str, args), "--quiet"])
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_run_writes_metrics_groundtruth_and_video(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(["default", "--out", out, "--seconds", 2, "--video"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    for key in ("scenario", "seed", "sim_seconds", "wall_seconds", "real_time_factor", "frames",
+                "collisions", "min_person_distance_m", "mean_follow_distance_error_m"):
+        assert key in metrics
+    assert metrics["sim_seconds"] == pytest.approx(2.0) and metrics["frames"] == 31
+    rows = read_rows(out / "groundtruth.csv")
+    assert len(rows) == metrics["frames"]
+    assert list(rows[0]) == groundtruth_columns(["alice", "bob", "carol"])
+    assert rows[0]["alice.u_tl"] != "" and rows[0]["bob.u_tl"] == ""  # bob waits out of view
+    assert 0.0 < float(rows[0]["alice.visible_fraction"]) <= 1.0
+    assert (out / "video.mp4").stat().st_size > 10_000
+    printed = capsys.readouterr().out
+    assert "mean_follow_distance_error_m" in printed and "real_time_factor" in printed
+
+
+def test_a_second_run_into_the_same_folder_needs_overwrite(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(["default", "--out", out, "--seconds", 0.5]) == 0
+    before = (out / "groundtruth.csv").read_bytes()
+    assert run(["default", "--out", out, "--seconds", 0.5]) == 2
+    assert "holds a previous run" in capsys.readouterr().err
+    assert (out / "groundtruth.csv").read_bytes() == before
+    assert run(["default", "--out", out, "--seconds", 0.5, "--overwrite"]) == 0
+
+
+def test_same_seed_same_log_other_seed_differs_only_where_random(tmp_path):
+    logs = {}
+    for label, seed in (("a", 3), ("b", 3), ("c", 4)):
+        out = tmp_path / label
+        assert run(["room_lookalike", "--out", out, "--seconds", 3, "--seed", seed]) == 0
+        logs[label] = (out / "groundtruth.csv").read_bytes()
+    assert logs["a"] == logs["b"]
+    a = read_rows(tmp_path / "a" / "groundtruth.csv")
+    c = read_rows(tmp_path / "c" / "groundtruth.csv")
+    assert a[0]["alice.x"] != c[0]["alice.x"]  # alice's start is declared random
+    assert [r["twin.x"] for r in a] == [r["twin.x"] for r in c]  # the twin's motion is not
+
+
+def _default_scene() -> dict:
+    return yaml.safe_load((SCENES_DIR / "default.yaml").read_text())
+
+
+def _mutations():
+    def edit(fn):
+        data = _default_scene()
+        fn(data)
+        return data
+    return [
+        ("unknown field", edit(lambda d: d.update(speed=3)), "speed: unknown field"),
+        ("wrong type", edit(lambda d: d.update(duration="long")), "duration: 'long' is not allowed"),
+        ("out of range", edit(lambda d: d["follow"].update(distance=50.0)), "follow.distance: 50.0 is out of range"),
+        ("negative duration", edit(lambda d: d.update(duration=-5)), "duration: -5.0 is out of range"),
+        ("unknown arena", edit(lambda d: d["arena"].update(type="castle")), "arena.type: 'castle' is not allowed"),
+        ("unknown target", edit(lambda d: d["follow"].update(target="zed")), "follow.target: 'zed' is not a person"),
+        ("unknown like", edit(lambda d: d["people"][1].update(like="zed")), "people[1].like: 'zed' is not a person"),
+        ("waypoint in a wall", edit(lambda d: d["people"][0]["path"].insert(1, {"to": [3.0, 2.0]})),
+         "people[0].path[1].to: [3.00, 2.00] is inside arena/"),
+        ("walk through a pillar", edit(lambda d: d["people"][0]["path"].insert(1, {"to": [6.0, -0.8]})),
+         "goes through arena/pillar_0"),
+        ("duplicate name", edit(lambda d: d["people"][2].update(name="alice")), "people[2].name: 'alice' is used twice"),
+        ("unknown colour", edit(lambda d: d["people"][0]["appearance"].update(top="plaid")), "unknown colour 'plaid'"),
+        ("bad resolution", edit(lambda d: d["camera"].update(resolution=[640, 480])), "resolution 640x480 is not allowed"),
+        ("inverted range", edit(lambda d: d["people"][2].update(speed_scale={"uniform": [1.2, 0.8]})),
+         "people[2].speed_scale: range [1.2, 0.8] is inverted"),
+        ("unknown step", edit(lambda d: d["people"][0]["path"].append({"fly": 3})), "people[0].path[10]: mapping with keys ['fly']"),
+        ("look-alike cycle", edit(lambda d: d["people"][0].update(like="bob")), "makes a cycle of look-alikes"),
+        ("fps", edit(lambda d: d["camera"].update(fps=25)), "camera.fps: 25 is not allowed; expected one of 6, 15, 30"),
+    ]
+
+
+@pytest.mark.parametrize("label, data, message", _mutations(), ids=[m[0] for m in _mutations()])
+def test_malformed_scenario_gives_one_line_error_and_writes_nothing(tmp_path, capsys, label, data, message):
+    path = scenes.write(tmp_path, data, "bad.yaml")
+    out = tmp_path / "out"
+    assert run([path, "--out", out]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert str(path) in err and message in err, err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("", "expected a mapping at the top level"),
+    ("people: [\n", "invalid YAML at line 2"),
+    ("!!python/object/apply:os.system ['touch /tmp/pwned']\n", "invalid YAML"),
+])
+def test_unparseable_scenario_files_are_rejected(tmp_path, capsys, text, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    assert run([path, "--out", tmp_path / "out"]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_unknown_scenario_name_lists_the_builtin_ones(tmp_path, capsys):
+    assert run(["nosuchscene", "--out", tmp_path / "out"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown scenario 'nosuchscene'; built-in: default," in err and "room_lookalike" in err
+
+
+def test_a_killed_run_leaves_a_readable_groundtruth_log(tmp_path):
+    out = tmp_path / "out"
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "mpf", "run", "default", "--out", str(out), "--quiet"],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = out / "groundtruth.csv"
+    deadline = time.time() + 60
+    while time.time() < deadline and (not log.exists() or log.stat().st_size < 20_000):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    rows = read_rows(log)
+    assert len(rows) > 20
+    assert all(len(r) == len(rows[0]) and None not in r.values() for r in rows)
+    assert [int(r["frame"]) for r in rows] == list(range(len(rows)))
+    assert not (out / "metrics.json").exists()
