@@ -241,8 +241,32 @@ def resolve(obj: T, rng: np.random.Generator) -> T:
     return obj
 
 
+def _struct_members(tp: Any) -> list[type]:
+    """Config dataclasses a field type holds: itself, tuple items, union members."""
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp) and tp is not Uniform:
+        return [tp]
+    if origin is tuple:
+        return [m for a in typing.get_args(tp) if a is not Ellipsis for m in _struct_members(a)]
+    if origin in (Union, types.UnionType):
+        return [m for a in typing.get_args(tp) for m in _struct_members(a)]
+    return []
+
+
+def _allowed(f: dataclasses.Field) -> str:
+    bounds = f.metadata.get("range")
+    if bounds is None:
+        return ""
+    lo, hi = bounds
+    return f"[{'-inf' if lo is None else f'{lo:.4g}'}, {'inf' if hi is None else f'{hi:.4g}'}]"
+
+
 def field_docs(cls: type, prefix: str = "") -> list[tuple[str, str, str, str]]:
-    """Rows (field path, type, default, doc with unit) describing ``cls`` for the README."""
+    """Rows (field path, type and range, default, doc with unit) describing ``cls``.
+
+    Lists of structures appear as ``name[]``; each form of a union of structures is
+    listed under the same path.
+    """
     rows = []
     hints = typing.get_type_hints(cls)
     for f in dataclasses.fields(cls):
@@ -250,16 +274,21 @@ def field_docs(cls: type, prefix: str = "") -> list[tuple[str, str, str, str]]:
             continue
         name = _join(prefix, f.name)
         tp = hints[f.name]
+        members = _struct_members(tp)
         if f.default is not dataclasses.MISSING:
-            default = repr(f.default)
+            default = "" if members else repr(f.default)
         elif f.default_factory is not dataclasses.MISSING:
-            default = "(see below)" if dataclasses.is_dataclass(tp) else repr(f.default_factory())
+            default = ""
         else:
             default = "required"
         unit = f.metadata.get("unit")
         doc = f.metadata.get("doc", "") + (f" [{unit}]" if unit else "")
-        rows.append((name, _describe(tp) if not dataclasses.is_dataclass(tp) else "mapping",
-                     default, doc))
-        if dataclasses.is_dataclass(tp) and tp is not Uniform:
-            rows.extend(field_docs(tp, name))
+        kind = "mapping" if dataclasses.is_dataclass(tp) and tp is not Uniform else _describe(tp)
+        if members and not dataclasses.is_dataclass(tp):
+            kind = "list" if typing.get_origin(tp) is tuple else kind
+        allowed = _allowed(f)
+        rows.append((name, kind + (f", {allowed}" if allowed else ""), default, doc))
+        inner = name + "[]" if typing.get_origin(tp) is tuple else name
+        for member in members:
+            rows.extend(field_docs(member, inner))
     return rows

@@ -1,0 +1,12 @@
+from pathlib import Path
+
+from experiments.scenario_fields import markdown
+
+README = Path(__file__).parent.parent / "README.md"
+
+
+def test_readme_scenario_field_table_matches_the_code():
+    text = README.read_text()
+    begin, end = "<!-- scenario-fields:begin -->", "<!-- scenario-fields:end -->"
+    table = text[text.index(begin) + len(begin):text.index(end)].strip()
+    assert table == markdown(), "regenerate with: .venv/bin/python experiments/scenario_fields.py"
