@@ -1,6 +1,7 @@
 """False person boxes: person-shaped boxes placed where no person is."""
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from sim.detector.config import DetectorNoise
@@ -35,9 +36,7 @@ def false_boxes(labels: np.ndarray, cfg: DetectorNoise, scale: float,
     count = int(rng.poisson(cfg.false_positive_rate))
     if count == 0:
         return []
-    mask = (labels >= 0).astype(np.int64)
-    integral = np.zeros((height + 1, width + 1), dtype=np.int64)
-    integral[1:, 1:] = mask.cumsum(0).cumsum(1)
+    integral = cv2.integral((labels >= 0).astype(np.uint8))
     h_lo, h_hi = cfg.fp_height_px
     out = []
     for _ in range(count):

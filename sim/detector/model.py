@@ -27,15 +27,14 @@ def smallness(height: float, cfg: DetectorNoise, scale: float) -> float:
     span = (cfg.small_height_px - cfg.min_height_px) * scale
     if span <= 0.0:
         return 0.0
-    return float(np.clip((cfg.small_height_px * scale - height) / span, 0.0, 1.0))
+    return min(1.0, max(0.0, (cfg.small_height_px * scale - height) / span))
 
 
 def miss_probability(view: PersonView, cfg: DetectorNoise, scale: float) -> float:
     """p_miss = clip(miss_base + miss_occlusion (1 - f)^2 + miss_small * smallness, 0, 1)."""
     occluded = 1.0 - view.visible_fraction
     small = smallness(view.box[3] - view.box[1], cfg, scale)
-    return float(np.clip(cfg.miss_base + cfg.miss_occlusion * occluded ** 2 + cfg.miss_small * small,
-                         0.0, 1.0))
+    return min(1.0, max(0.0, cfg.miss_base + cfg.miss_occlusion * occluded ** 2 + cfg.miss_small * small))
 
 
 def mean_score(view: PersonView, cfg: DetectorNoise, scale: float) -> float:
