@@ -105,7 +105,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     robot = SimRobot(world, seed, duration, on_tick)
     follower = OracleFollower(world)
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
-    bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False,
+    bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False, mininterval=0.5,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
     start = time.perf_counter()
     with CsvLog(out / "groundtruth.csv", groundtruth_columns(world.names)) as log:
