@@ -14,8 +14,14 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="run a headless closed-loop episode in the simulator")
     p.add_argument("scenario", nargs="?", default="default",
                    help="built-in scenario name (sim/scenes/) or a YAML file (default: default)")
-    p.add_argument("--controller", choices=["oracle"], default="oracle",
-                   help="oracle: follow the ground-truth target position (perception-free upper bound)")
+    p.add_argument("--controller", choices=["oracle"], default=None,
+                   help="oracle: follow the ground-truth target position (perception-free upper bound; "
+                        "the default without --pipeline)")
+    p.add_argument("--pipeline", metavar="VARIANT", default=None,
+                   help="run the MPF pipeline: WIDTH_GRR (the paper's, = GRR_SLT_64), GRR_ST_<N>, "
+                        "GRR_SLT_<N>, WIDTH_CCF, HEIGHT_CCF, CCF_<N>")
+    p.add_argument("--config", metavar="FILE", default=None,
+                   help="pipeline YAML config (any PipelineConfig field; optional top-level variant:)")
     p.add_argument("--out", required=True, help="output folder (created; must not hold a previous run)")
     p.add_argument("--seconds", type=float, default=None, help="sim seconds to run (default: the scenario's duration)")
     p.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
@@ -43,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.command == "run":
+            if args.controller == "oracle" and (args.pipeline or args.config):
+                raise ConfigError("mpf run", "", "--controller oracle and --pipeline/--config exclude each other")
             from sim.episode import run_command
             return run_command(args)
         if args.command == "bench":

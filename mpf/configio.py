@@ -68,10 +68,16 @@ def read_yaml(path: str | Path) -> Any:
         raise ConfigError(str(path), "", f"invalid YAML{line}: {problem}") from None
 
 
-def load(cls: type[T], data: Any, source: str, path: str = "") -> T:
-    """Build config dataclass ``cls`` from parsed YAML ``data`` (None means all defaults)."""
+def load(cls: type[T], data: Any, source: str, path: str = "", base: T | None = None) -> T:
+    """Build config dataclass ``cls`` from parsed YAML ``data`` (None means all defaults).
+
+    With ``base`` (an instance of ``cls``), fields the mapping leaves out keep the base's
+    values, recursively, instead of the class defaults.
+    """
     if data is None:
         data = {}
+    if base is not None:
+        return _convert_dataclass(cls, data, source, path, base)
     return _convert(cls, data, source, path)
 
 
@@ -184,7 +190,7 @@ def _is_required(f: dataclasses.Field) -> bool:
     return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
 
 
-def _convert_dataclass(cls: type, value: Any, source: str, path: str) -> Any:
+def _convert_dataclass(cls: type, value: Any, source: str, path: str, base: Any = None) -> Any:
     if not isinstance(value, Mapping):
         raise ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(cls)}")
     hints = typing.get_type_hints(cls)
@@ -197,10 +203,16 @@ def _convert_dataclass(cls: type, value: Any, source: str, path: str) -> Any:
     for name, f in fields.items():
         where = _join(path, name)
         if name not in value:
-            if _is_required(f):
+            if base is not None:
+                kwargs[name] = getattr(base, name)
+            elif _is_required(f):
                 raise ConfigError(source, where, "missing required field")
             continue
-        converted = _convert(hints[name], value[name], source, where)
+        inner = getattr(base, name) if base is not None else None
+        if dataclasses.is_dataclass(inner) and isinstance(value[name], Mapping):
+            converted = _convert_dataclass(type(inner), value[name], source, where, inner)
+        else:
+            converted = _convert(hints[name], value[name], source, where)
         _check_range(f, converted, source, where)
         kwargs[name] = converted
     try:

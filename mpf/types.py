@@ -78,3 +78,20 @@ class Detection:
     box: np.ndarray
     score: float
     keypoints: np.ndarray | None = field(default=None)
+
+
+@dataclass(frozen=True)
+class TargetEstimate:
+    """The pipeline's belief about the target in one frame.
+
+    position, velocity : (2,) odom-frame position (m) and velocity (m/s) at ``stamp``.
+    box : (4,) the target track's last box [u_tl, v_tl, u_br, v_br] (px).
+    score : the classifier's score of the target (None during initial selection).
+    """
+
+    stamp: float
+    track_id: int
+    position: np.ndarray
+    velocity: np.ndarray
+    box: np.ndarray
+    score: float | None

@@ -18,7 +18,8 @@ import numpy as np
 
 from mpf.types import Command, Frame, Odometry, Pose2D
 from sim.camera import ImageEffects, Renderer
-from sim.groundtruth import PersonView, label_image, person_views
+from sim.detector import FrameTruth
+from sim.groundtruth import CameraPose, PersonView, label_image, person_views
 from sim.world import World
 
 
@@ -46,6 +47,7 @@ class Capture:
     command_applied: Command
     people: tuple[PersonState, ...]
     image: np.ndarray
+    truth: FrameTruth
 
 
 class SimRobot:
@@ -62,7 +64,9 @@ class SimRobot:
         self._duration = duration
         self._ticks = 0
         self._seq = 0
-        self._pending: deque[tuple[float, Frame]] = deque()
+        self._pending: deque[tuple[float, Frame, FrameTruth]] = deque()
+        self.delivered_truth: FrameTruth | None = None
+        """Ground truth of the frame ``next_frame`` returned last (for the oracle detector)."""
         self._captures: list[Capture] = []
         self._on_tick = on_tick
         self._renderer = Renderer(world.model, cam, world.scenario.arena.lighting.shadows)
@@ -96,7 +100,8 @@ class SimRobot:
         """Run the world until the next frame arrives; None once ``duration`` is reached."""
         while True:
             if self._pending and self._pending[0][0] <= self.now() + 1e-9:
-                return self._pending.popleft()[1]
+                _, frame, self.delivered_truth = self._pending.popleft()
+                return frame
             if not self._advance():
                 return None
 
@@ -140,9 +145,12 @@ class SimRobot:
             mujoco.mj_camlight(world.model, world.data)
             rgb, geom_ids = self._renderer.render(world.data)
         with self._timed("groundtruth"):
-            labels = label_image(geom_ids, world.geom_to_person)
+            labels = label_image(geom_ids, world.geom_to_person).astype(np.int16)
+            pose = world.camera_pose()
             views = person_views(labels, [p.convex_parts_world() for p in world.people],
-                                 world.camera_pose(), world.camera.intrinsics)
+                                 pose, world.camera.intrinsics)
+            truth = FrameTruth(labels, tuple(views), self._keypoints(pose),
+                               tuple(v.full_box for v in views))
         pose, v, w = world.robot.ground_truth()
         with self._timed("effects"):
             image = self._effects.apply(rgb, self.now(), w)
@@ -150,7 +158,20 @@ class SimRobot:
         odom = world.robot.odometry()
         frame = Frame(image, self.now(), self._seq, world.camera, odom)
         if not dropped:
-            self._pending.append((self.now() + self._latency, frame))
+            self._pending.append((self.now() + self._latency, frame, truth))
         people = tuple(PersonState(p.pose(), p.velocity(), view) for p, view in zip(world.people, views))
         self._captures.append(Capture(self.now(), self._seq, not dropped, pose, v, w, odom,
-                                      self.last_sent, world.robot.applied_command, people, image))
+                                      self.last_sent, world.robot.applied_command, people, image, truth))
+
+    def _keypoints(self, pose: CameraPose) -> np.ndarray:
+        """(N, 3, 3) rows (u px, v px, depth m) of every person's neck and ankles."""
+        k = self.world.camera.intrinsics
+        out = np.zeros((len(self.world.people), 3, 3))
+        for i, person in enumerate(self.world.people):
+            opt = pose.to_optical(person.keypoints_world())
+            depth = opt[:, 2]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out[i, :, 0] = np.where(depth > 0, k.fx * opt[:, 0] / depth + k.cx, np.nan)
+                out[i, :, 1] = np.where(depth > 0, k.fy * opt[:, 1] / depth + k.cy, np.nan)
+            out[i, :, 2] = depth
+        return out

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -10,15 +11,20 @@ import numpy as np
 from tqdm import tqdm
 
 from mpf.configio import ConfigError
+from mpf.controller.follow import FollowConfig
 from mpf.logio import CsvLog, write_json_atomic
+from mpf.pipeline import PipelineConfig, PipelineOutput
+from mpf.tracker.geometry import odom_to_base
+from mpf.types import Command, Frame
 from sim.backend import Capture, SimRobot
+from sim.followers import OracleFollower, PipelineFollower
 from sim.metrics import FollowMetrics
-from sim.oracle import OracleFollower, world_to_base
+from sim.pipeline_eval import FRAME_COLUMNS, PipelineMetrics, frame_row
 from sim.scenario import load_scenario, resolve_scenario
 from sim.video import Mp4Writer, TopDown, draw_box, draw_text, inset, person_colour
 from sim.world import World
 
-RUN_FILES = ("metrics.json", "groundtruth.csv", "video.mp4")
+RUN_FILES = ("metrics.json", "groundtruth.csv", "frames.csv", "video.mp4")
 PERSON_FIELDS = ("x", "y", "yaw", "vx", "vy", "u_tl", "v_tl", "u_br", "v_br", "visible_fraction")
 ROBOT_FIELDS = ("t", "frame", "delivered", "robot_x", "robot_y", "robot_yaw", "robot_v", "robot_w",
                 "odom_x", "odom_y", "odom_yaw", "cmd_v", "cmd_w", "applied_v", "applied_w")
@@ -59,7 +65,8 @@ def prepare_output(out: Path, overwrite: bool) -> None:
 
 
 class VideoOverlay:
-    """Draws ground-truth boxes, ids and the top-down inset onto delivered frames."""
+    """Draws ground truth, the pipeline's tracks and target, and a top-down inset onto
+    each delivered frame."""
 
     def __init__(self, world: World, path: Path):
         cam = world.scenario.camera
@@ -67,29 +74,51 @@ class VideoOverlay:
         self.writer = Mp4Writer(path, cam.fps, cam.resolution)
         self.topdown = TopDown(world.layout.polygons())
 
-    def write(self, c: Capture) -> None:
-        image = c.image.copy()
+    def write(self, frame: Frame, capture: Capture, command: Command, out: PipelineOutput | None) -> None:
+        image = frame.image.copy()
         world = self.world
         people = [(np.array([p.pose.x, p.pose.y]), 0.25, person_colour(i), i == world.target_index)
-                  for i, p in enumerate(c.people)]
-        inset(image, self.topdown.draw(np.array([c.robot_pose.x, c.robot_pose.y]), c.robot_pose.yaw,
-                                       world.robot.footprint_polygon(c.robot_pose), people))
-        for i, (name, person) in enumerate(zip(world.names, c.people)):
+                  for i, p in enumerate(capture.people)]
+        inset(image, self.topdown.draw(np.array([capture.robot_pose.x, capture.robot_pose.y]),
+                                       capture.robot_pose.yaw, world.robot.footprint_polygon(capture.robot_pose),
+                                       people))
+        for i, (name, person) in enumerate(zip(world.names, capture.people)):
             if person.view.box is not None:
-                tag = "target " if i == world.target_index else ""
+                tag = "true target " if i == world.target_index else ""
                 draw_box(image, person.view.box, person_colour(i),
-                         f"{tag}{i}:{name} {person.view.visible_fraction:.2f}")
-        draw_text(image, [f"t {c.stamp:6.2f} s  frame {c.seq}{'' if c.delivered else ' DROPPED'}",
-                          f"cmd v {c.command_sent.v:+.2f} w {c.command_sent.w:+.2f}"])
+                         f"{tag}{name} {person.view.visible_fraction:.2f}", thickness=1)
+        lines = [f"t {frame.stamp:6.2f} s  frame {frame.seq}",
+                 f"cmd v {command.v:+.2f} w {command.w:+.2f}"]
+        if out is not None:
+            self._draw_pipeline(image, out)
+            state = out.reid.state.value if out.reid is not None else "-"
+            lines.append(f"{state}" + (f"  skipped: {out.skipped}" if out.skipped else ""))
+        draw_text(image, lines)
         self.writer.write(image)
+
+    @staticmethod
+    def _draw_pipeline(image: np.ndarray, out: PipelineOutput) -> None:
+        scores = out.reid.scores if out.reid is not None else {}
+        target_id = out.target.track_id if out.target is not None else None
+        for track in out.tracks:
+            if not track.confirmed or track.detection_index is None:
+                continue
+            score = scores.get(track.id)
+            label = f"#{track.id}" + (f" {score:.2f}" if score is not None else "")
+            if track.id == target_id:
+                draw_box(image, track.box, (255, 255, 255), "TARGET " + label, thickness=3)
+            else:
+                draw_box(image, track.box, (160, 160, 160), label, thickness=1)
 
     def close(self) -> None:
         self.writer.close()
 
 
 def run_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
-                video: bool = False, overwrite: bool = False, progress: bool = True) -> dict:
-    """Run the oracle follower on a scenario; returns the metrics written to metrics.json."""
+                video: bool = False, overwrite: bool = False, progress: bool = True,
+                pipeline: PipelineConfig | None = None, pipeline_name: str | None = None) -> dict:
+    """Run the oracle follower, or ``pipeline`` when given, on a scenario; returns the
+    metrics written to metrics.json. All validation happens before ``out`` is touched."""
     scenario, source = load_scenario(scenario_name)
     duration = scenario.duration if seconds is None else seconds
     if not (math.isfinite(duration) and duration > 0):
@@ -103,8 +132,16 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), *w.touching())
 
     robot = SimRobot(world, seed, duration, on_tick)
-    follower = OracleFollower(world)
+    if pipeline is None:
+        follower = OracleFollower(world, FollowConfig(distance=scenario.follow.distance))
+    else:
+        pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
+            pipeline.controller, distance=scenario.follow.distance))
+        follower = PipelineFollower(robot, pipeline, seed)
+    scoring = PipelineMetrics(world.target_index, scenario.detector.min_visible_fraction)
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
+    frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None
+    captures: dict[int, Capture] = {}
     bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False, mininterval=0.5,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
     start = time.perf_counter()
@@ -112,51 +149,81 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         try:
             while True:
                 frame = robot.next_frame()
-                _record(robot, world, log, metrics, overlay)
+                for capture in robot.drain_captures():
+                    log.write(groundtruth_row(capture, world.names))
+                    _score_capture(world, metrics, capture)
+                    if capture.delivered:
+                        captures[capture.seq] = capture
                 if frame is None:
                     break
-                robot.send(follower.step())
+                command, produced = follower.step(frame)
+                if robot.now() < scenario.follow.start_after:
+                    command = Command.zero()
+                robot.send(command)
+                capture = captures.pop(frame.seq)
+                if produced is not None:
+                    identity = scoring.on_frame(produced, capture.truth.views, frame.odom.pose,
+                                                capture.robot_pose, np.array([[p.pose.x, p.pose.y] for p in capture.people]),
+                                                1.0 / scenario.camera.fps)
+                    frames_log.write(frame_row(produced, robot.now(),
+                                               world.names[identity] if identity is not None else None))
+                if overlay is not None:
+                    overlay.write(frame, capture, command, produced)
                 bar.update(round(robot.now(), 2) - bar.n)
         finally:
             bar.close()
             robot.close()
-            if overlay is not None:
-                overlay.close()
+            for closable in (overlay, frames_log):
+                if closable is not None:
+                    closable.close()
     wall = time.perf_counter() - start
-    summary = {"scenario": scenario_name, "source": source, "seed": seed, "controller": "oracle",
-               "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
+    summary = {"scenario": scenario_name, "source": source, "seed": seed,
+               "controller": "oracle" if pipeline is None else "pipeline",
+               "pipeline": pipeline_name, "sim_seconds": round(world.time, 3),
+               "wall_seconds": round(wall, 3),
                "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
-               **metrics.summary(), "sim_ms_per_frame": robot.ms_per_frame(),
-               "mujoco_warnings": world.warnings(),
+               **metrics.summary(), **(scoring.summary() if pipeline is not None else {}),
+               "sim_ms_per_frame": robot.ms_per_frame(), "mujoco_warnings": world.warnings(),
                "rejected_commands": world.robot.rejected_commands}
     write_json_atomic(out / "metrics.json", summary)
     return summary
 
 
-def _record(robot: SimRobot, world: World, log: CsvLog, metrics: FollowMetrics,
-            overlay: VideoOverlay | None) -> None:
-    for capture in robot.drain_captures():
-        log.write(groundtruth_row(capture, world.names))
-        target = capture.people[world.target_index]
-        rel = world_to_base(capture.robot_pose, np.array([target.pose.x, target.pose.y]))
-        metrics.on_frame(rel, target.view.box is not None, capture.delivered)
-        if overlay is not None and capture.delivered:
-            overlay.write(capture)
+def _score_capture(world: World, metrics: FollowMetrics, capture: Capture) -> None:
+    target = capture.people[world.target_index]
+    rel = odom_to_base(np.array([target.pose.x, target.pose.y]), capture.robot_pose)[0]
+    metrics.on_frame(rel, target.view.box is not None, capture.delivered)
+
+
+SUMMARY_KEYS = ("scenario", "pipeline", "seed", "sim_seconds", "wall_seconds", "real_time_factor",
+                "frames", "collisions", "obstacle_contacts", "min_person_distance_m",
+                "mean_follow_distance_error_m", "following_rate", "target_visible_ratio",
+                "target_correct_ratio", "wrong_person_seconds", "target_lost_seconds", "id_switches",
+                "box_center_error_px_median", "distance_error_m_median", "ms_per_frame")
 
 
 def print_metrics(summary: dict) -> None:
-    keys = ("scenario", "seed", "sim_seconds", "wall_seconds", "real_time_factor", "frames",
-            "collisions", "obstacle_contacts", "min_person_distance_m", "mean_follow_distance_error_m",
-            "following_rate", "target_visible_ratio")
+    keys = [k for k in SUMMARY_KEYS if k in summary and summary[k] is not None]
     width = max(len(k) for k in keys)
     for key in keys:
-        print(f"{key:<{width}}  {summary.get(key)}")
+        value = summary[key]
+        if isinstance(value, dict):
+            value = ", ".join(f"{k} {v}" for k, v in value.items())
+        print(f"{key:<{width}}  {value}")
 
 
 def run_command(args: argparse.Namespace) -> int:
+    from mpf.variants import load_pipeline_config
+
     out = Path(args.out)
-    summary = run_episode(args.scenario, out, args.seconds, args.seed, args.video,
-                          args.overwrite, progress=not args.quiet)
+    pipeline = None
+    if args.pipeline is not None or args.config is not None:
+        pipeline = load_pipeline_config(args.pipeline or "WIDTH_GRR", args.config)
+    summary = run_episode(args.scenario, out, args.seconds, args.seed, args.video, args.overwrite,
+                          progress=not args.quiet, pipeline=pipeline,
+                          pipeline_name=(args.pipeline or "WIDTH_GRR") if pipeline is not None else None)
     print_metrics(summary)
-    print(f"wrote {out}/metrics.json, {out}/groundtruth.csv" + (f", {out}/video.mp4" if args.video else ""))
+    written = ["metrics.json", "groundtruth.csv"] + (["frames.csv"] if pipeline else []) + (
+        ["video.mp4"] if args.video else [])
+    print("wrote " + ", ".join(f"{out}/{name}" for name in written))
     return 0

@@ -18,11 +18,18 @@ from mpf.camera import CameraIntrinsics
 
 @dataclass(frozen=True)
 class PersonView:
-    """One person in one frame: box [u_tl, v_tl, u_br, v_br] (px) or None, fraction in [0, 1]."""
+    """One person in one frame.
+
+    box : visible box [u_tl, v_tl, u_br, v_br] (px) from segmentation, or None.
+    visible_fraction : visible pixels / unoccluded, unclipped silhouette pixels, in [0, 1].
+    full_box : box of the unoccluded, unclipped silhouette (px), or None when the person
+               is behind the camera.
+    """
 
     box: np.ndarray | None
     visible_fraction: float
     pixels: int
+    full_box: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -62,9 +69,10 @@ def visible_boxes(labels: np.ndarray, n_people: int) -> tuple[list[np.ndarray | 
     return boxes, counts
 
 
-def silhouette_pixels(parts_world: list[np.ndarray], pose: CameraPose,
-                      k: CameraIntrinsics, near: float = 0.05) -> int:
-    """Pixel area of the union of projected convex parts, not clipped to the image."""
+def silhouette(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics,
+               near: float = 0.05) -> tuple[int, np.ndarray | None]:
+    """Pixel area and box [u_tl, v_tl, u_br, v_br] of the union of the projected convex
+    parts, not clipped to the image; (0, None) when nothing is in front of the camera."""
     hulls = []
     for part in parts_world:
         opt = pose.to_optical(part)
@@ -75,17 +83,17 @@ def silhouette_pixels(parts_world: list[np.ndarray], pose: CameraPose,
         v = k.fy * opt[:, 1] / opt[:, 2] + k.cy
         hulls.append(cv2.convexHull(np.stack([u, v], 1).astype(np.float32)).reshape(-1, 2))
     if not hulls:
-        return 0
+        return 0, None
     allpts = np.concatenate(hulls)
+    box = np.concatenate([allpts.min(0), allpts.max(0)]).astype(float)
     lo = np.floor(allpts.min(0)).astype(int)
-    hi = np.ceil(allpts.max(0)).astype(int)
-    size = hi - lo + 1
+    size = np.ceil(allpts.max(0)).astype(int) - lo + 1
     if size.prod() > 64 * k.width * k.height:  # absurdly close: count hull areas
-        return int(sum(cv2.contourArea(h) for h in hulls))
+        return int(sum(cv2.contourArea(h) for h in hulls)), box
     canvas = np.zeros((size[1], size[0]), np.uint8)
     for hull in hulls:
         cv2.fillConvexPoly(canvas, np.round(hull - lo).astype(np.int32), 1)
-    return int(np.count_nonzero(canvas))
+    return int(np.count_nonzero(canvas)), box
 
 
 def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: CameraPose,
@@ -94,10 +102,10 @@ def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: Camera
     boxes, counts = visible_boxes(labels, len(parts))
     views = []
     for box, count, person_parts in zip(boxes, counts, parts):
+        full, full_box = silhouette(person_parts, pose, k)
         if box is None:
-            views.append(PersonView(None, 0.0, 0))
+            views.append(PersonView(None, 0.0, 0, full_box))
             continue
-        full = silhouette_pixels(person_parts, pose, k)
         fraction = min(1.0, count / full) if full > 0 else 1.0
-        views.append(PersonView(box, float(fraction), int(count)))
+        views.append(PersonView(box, float(fraction), int(count), full_box))
     return views

@@ -14,6 +14,7 @@ import numpy as np
 from mpf.configio import ConfigError, load, read_yaml, resolve
 from sim.arenas import ArenaConfig, ArenaLayout
 from sim.camera import CameraConfig
+from sim.detector import DetectorNoise
 from sim.humans import PersonConfig
 from sim.robot import RobotConfig
 
@@ -27,7 +28,7 @@ class FollowSpec:
     """Whom the robot follows and how closely."""
 
     target: str = field(metadata=dict(doc="name of the person to follow"))
-    distance: float = field(default=1.0, metadata=dict(
+    distance: float = field(default=1.5, metadata=dict(
         doc="following distance the controller keeps", unit="m", range=(0.3, 5.0)))
     start_after: float = field(default=0.0, metadata=dict(
         doc="the robot holds still (zero command) until this time", unit="s", range=(0.0, 3600.0)))
@@ -53,6 +54,8 @@ class Scenario:
     arena: ArenaConfig = field(default_factory=ArenaConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
+    detector: DetectorNoise = field(default_factory=DetectorNoise, metadata=dict(
+        doc="errors of the simulated person detector (segmentation oracle)"))
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
 
 

@@ -22,14 +22,16 @@ from mpf.types import Command
 class FollowConfig:
     """Gains, limits and policies of the following controller."""
 
-    distance: float = field(default=1.0, metadata=dict(
+    distance: float = field(default=1.5, metadata=dict(
         doc="following distance kept to the target (base_link x)", unit="m", range=(0.3, 5.0)))
     distance_pid: PidGains = field(default_factory=lambda: PidGains(kp=0.8, ki=0.1, kd=0.0, i_clamp=0.2))
     heading_pid: PidGains = field(default_factory=lambda: PidGains(kp=1.5, ki=0.1, kd=0.05, i_clamp=0.2))
     feedforward: float = field(default=1.0, metadata=dict(
         doc="share of the target's forward speed added to v", range=(0.0, 1.5)))
-    max_v: float = field(default=1.2, metadata=dict(doc="forward speed limit", unit="m/s", range=(0.0, 1.3)))
-    max_w: float = field(default=1.5, metadata=dict(doc="yaw rate limit", unit="rad/s", range=(0.0, 4.0)))
+    max_v: float = field(default=0.8, metadata=dict(
+        doc="forward speed limit (the Dingo's is 1.3)", unit="m/s", range=(0.0, 1.3)))
+    max_w: float = field(default=1.0, metadata=dict(
+        doc="yaw rate limit (the Dingo's is 4.0)", unit="rad/s", range=(0.0, 4.0)))
     max_acc_v: float = field(default=1.0, metadata=dict(doc="forward acceleration limit", unit="m/s^2", range=(0.01, 1.0)))
     max_acc_w: float = field(default=2.0, metadata=dict(doc="yaw acceleration limit", unit="rad/s^2", range=(0.01, 2.0)))
     reverse: bool = field(default=False, metadata=dict(doc="back away when the target is closer than distance"))
@@ -43,6 +45,13 @@ class FollowConfig:
         doc="how long turn_to_last keeps turning", unit="s", range=(0.0, 60.0)))
     lost_turn_rate: float = field(default=0.5, metadata=dict(
         doc="yaw rate of turn_to_last", unit="rad/s", range=(0.0, 2.0)))
+
+
+REFERENCE_CODE = FollowConfig(
+    distance=1.0, distance_pid=PidGains(kp=0.1), heading_pid=PidGains(kp=0.1), feedforward=0.0,
+    max_v=0.1, max_w=0.1, max_acc_v=1.0, max_acc_w=2.0)
+"""The released reference code's controller: w = clip(0.1 atan2(y, x), +-0.1),
+v = clip(0.1 (x - 1.0), 0, 0.1) while |bearing| < 45 deg, no reversing, 0.5 s stale stop."""
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,178 @@
+"""The MPF pipeline: detector -> tracker -> target Re-ID -> following controller.
+
+Each stage is built from the frozen ``PipelineConfig``; the detector is injected as a
+callable (a real one wraps ``mpf.perception`` detectors, the simulator passes its
+segmentation oracle). ``Pipeline.step`` runs one delivered frame and returns the
+command together with everything a log or an overlay needs.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Literal
+
+import numpy as np
+
+from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
+from mpf.perception.ccf import CcfConfig as CcfMapConfig, ccf_maps
+from mpf.perception.detector import DetectorConfig
+from mpf.perception.features import FeatureConfig, make_feature_extractor
+from mpf.reid.candidate import Candidate
+from mpf.reid.state_machine import ReidOutput, ReidState
+from mpf.reid.variants import ReidConfig, build_reid
+from mpf.tracker import HeightTracker, HeightTrackerConfig, Track, WidthTracker, WidthTrackerConfig
+from mpf.tracker.geometry import odom_to_base, rotation2d
+from mpf.types import Command, Detection, Frame, Odometry, TargetEstimate
+
+FrameDetector = Callable[[Frame], list[Detection]]
+"""A detector stage: one frame in, person detections out."""
+
+STAGES = ("detect", "features", "track", "reid", "control")
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    """Every parameter of the pipeline; the named variants are instances of it."""
+
+    tracker: Literal["width", "height"] = field(default="width", metadata=dict(
+        doc="width-based tracking (the paper) or height-based tracking (Koide et al.)"))
+    width_tracker: WidthTrackerConfig = field(default_factory=WidthTrackerConfig)
+    height_tracker: HeightTrackerConfig = field(default_factory=HeightTrackerConfig)
+    features: FeatureConfig = field(default_factory=FeatureConfig, metadata=dict(
+        doc="global descriptor of the GRR classifier"))
+    ccf_maps: CcfMapConfig = field(default_factory=CcfMapConfig, metadata=dict(
+        doc="channel maps of the CCF classifier"))
+    reid: ReidConfig = field(default_factory=ReidConfig)
+    controller: FollowConfig = field(default_factory=FollowConfig)
+    detector: DetectorConfig = field(default_factory=DetectorConfig, metadata=dict(
+        doc="image detector on the real robot and in replays (the simulator uses its oracle)"))
+
+
+@dataclass(frozen=True)
+class PipelineOutput:
+    """What one frame produced; ``skipped`` names why a frame was not processed."""
+
+    stamp: float
+    command: Command
+    skipped: str | None = None
+    detections: tuple[Detection, ...] = ()
+    rejected_detections: int = 0
+    tracks: tuple[Track, ...] = ()
+    reid: ReidOutput | None = None
+    target: TargetEstimate | None = None
+    ms: dict[str, float] = field(default_factory=dict)
+
+
+class Pipeline:
+    """Stateful pipeline; call ``step`` once per delivered frame, in order."""
+
+    def __init__(self, cfg: PipelineConfig, detect: FrameDetector, rng: np.random.Generator):
+        self.cfg = cfg
+        self._detect = detect
+        self._tracker = WidthTracker(cfg.width_tracker) if cfg.tracker == "width" else HeightTracker(cfg.height_tracker)
+        self._uses_ccf = cfg.reid.classifier == "ccf"
+        self._features = None if self._uses_ccf else make_feature_extractor(cfg.features)
+        self._reid = build_reid(cfg.reid, rng)
+        self._controller = FollowController(cfg.controller)
+        self._target: TargetEstimate | None = None
+        self.skipped_frames = 0
+
+    def step(self, frame: Frame, now: float, odom: Odometry) -> PipelineOutput:
+        """Process ``frame`` at time ``now`` (s) with the latest odometry ``odom``."""
+        problem = frame_problem(frame)
+        if problem is not None:
+            self.skipped_frames += 1
+            return PipelineOutput(frame.stamp, self._control(now, odom), skipped=problem)
+        ms: dict[str, float] = {}
+        clock = time.perf_counter()
+
+        def lap(stage: str) -> None:
+            nonlocal clock
+            tick = time.perf_counter()
+            ms[stage] = 1000.0 * (tick - clock)
+            clock = tick
+
+        raw = self._detect(frame)
+        detections = sanitize(raw, frame.camera.intrinsics.width, frame.camera.intrinsics.height)
+        lap("detect")
+        tracks = self._tracker.update(detections, frame.camera, frame.odom, frame.stamp)
+        lap("track")
+        matched = [t for t in tracks if t.confirmed and t.detection_index is not None]
+        appearance = self._appearance(frame.image, np.array([t.box for t in matched]).reshape(-1, 4))
+        lap("features")
+        reid = self._reid_step(frame, tracks, matched, appearance)
+        lap("reid")
+        command = self._control(now, odom)
+        lap("control")
+        return PipelineOutput(frame.stamp, command, None, tuple(detections), len(raw) - len(detections),
+                              tuple(tracks), reid, self._target, ms)
+
+    def _appearance(self, image: np.ndarray, boxes: np.ndarray) -> list[np.ndarray]:
+        if len(boxes) == 0:
+            return []
+        if self._uses_ccf:
+            return ccf_maps(image, boxes, self.cfg.ccf_maps)
+        return list(self._features.extract(image, boxes))
+
+    def _reid_step(self, frame: Frame, tracks, matched, appearance) -> ReidOutput:
+        """Re-ID on the tracks seen in this frame. While the target's track lives but
+        missed this frame's detections, the state is held (the track coasts); the
+        target is lost when its track is deleted or scores below delta_switch."""
+        live = {t.id: t for t in tracks}
+        target_id = self._reid.target_id
+        coasting = (self._reid.state is ReidState.TRACKING and target_id in live
+                    and live[target_id].detection_index is None)
+        if coasting:
+            reid = ReidOutput(self._reid.state, target_id,
+                              self._target.score if self._target else None, {})
+        else:
+            candidates = [Candidate(t.id, t.box, odom_to_base(t.position, frame.odom.pose)[0], a)
+                          for t, a in zip(matched, appearance)]
+            reid = self._reid.step(candidates, frame.camera.intrinsics.height)
+        track = live.get(reid.target_id) if reid.target_id is not None else None
+        self._target = None if track is None else TargetEstimate(
+            frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score)
+        return reid
+
+    def _control(self, now: float, odom: Odometry) -> Command:
+        return self._controller.step(now, target_in_base(self._target, now, odom))
+
+
+def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:
+    """The target predicted to ``now`` at constant velocity, seen from the robot's
+    current odometry pose (compensates the camera latency and the robot's own motion)."""
+    if target is None:
+        return None
+    position = target.position + target.velocity * max(now - target.stamp, 0.0)
+    return TargetInBase(target.stamp, odom_to_base(position, odom.pose)[0],
+                        rotation2d(odom.pose.yaw).T @ target.velocity)
+
+
+def frame_problem(frame: Frame) -> str | None:
+    """Why a frame cannot be processed (wrong shape, type, size, bad stamp), or None."""
+    image, k = frame.image, frame.camera.intrinsics
+    if not isinstance(image, np.ndarray) or image.dtype != np.uint8:
+        return "image is not a uint8 array"
+    if image.ndim != 3 or image.shape[2] != 3:
+        return f"image shape {image.shape} is not (H, W, 3)"
+    if image.shape[:2] != (k.height, k.width):
+        return f"image size {image.shape[1]}x{image.shape[0]} differs from the camera's {k.width}x{k.height}"
+    pose = frame.odom.pose
+    if not all(math.isfinite(v) for v in (frame.stamp, pose.x, pose.y, pose.yaw)):
+        return "stamp or odometry is not finite"
+    return None
+
+
+def sanitize(detections: list[Detection], width: int, height: int) -> list[Detection]:
+    """Drop detections with non-finite or degenerate boxes; clip the rest to the image."""
+    out = []
+    for d in detections:
+        box = np.asarray(d.box, float)
+        if box.shape != (4,) or not np.isfinite(box).all() or not math.isfinite(d.score):
+            continue
+        box = np.clip(box, [0, 0, 0, 0], [width, height, width, height])
+        if box[2] - box[0] < 2.0 or box[3] - box[1] < 2.0:
+            continue
+        out.append(Detection(box, float(d.score), d.keypoints))
+    return out
