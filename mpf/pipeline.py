@@ -78,12 +78,16 @@ class Pipeline:
         self._target: TargetEstimate | None = None
         self.skipped_frames = 0
 
-    def step(self, frame: Frame, now: float, odom: Odometry) -> PipelineOutput:
-        """Process ``frame`` at time ``now`` (s) with the latest odometry ``odom``."""
+    def step(self, frame: Frame, now: float, odom: Odometry, hold: bool = False) -> PipelineOutput:
+        """Process ``frame`` at time ``now`` (s) with the latest odometry ``odom``.
+
+        With ``hold`` the robot is to stand still (e.g. while the target is introduced):
+        perception and Re-ID run, the command is zero.
+        """
         problem = frame_problem(frame)
         if problem is not None:
             self.skipped_frames += 1
-            return PipelineOutput(frame.stamp, self._control(now, odom), skipped=problem)
+            return PipelineOutput(frame.stamp, self._control(now, odom, hold), skipped=problem)
         ms: dict[str, float] = {}
         clock = time.perf_counter()
 
@@ -103,7 +107,7 @@ class Pipeline:
         lap("features")
         reid = self._reid_step(frame, tracks, matched, appearance)
         lap("reid")
-        command = self._control(now, odom)
+        command = self._control(now, odom, hold)
         lap("control")
         return PipelineOutput(frame.stamp, command, None, tuple(detections), len(raw) - len(detections),
                               tuple(tracks), reid, self._target, ms)
@@ -118,12 +122,18 @@ class Pipeline:
     def _reid_step(self, frame: Frame, tracks, matched, appearance) -> ReidOutput:
         """Re-ID on the tracks seen in this frame. While the target's track lives but
         missed this frame's detections, the state is held (the track coasts); the
-        target is lost when its track is deleted or scores below delta_switch."""
+        target is lost when its track is deleted or scores below delta_switch. The
+        initial target is only picked in a frame where the nearest live track is a
+        candidate (confirmed and detected), so a person not yet confirmed is not
+        passed over for someone farther away."""
         live = {t.id: t for t in tracks}
         target_id = self._reid.target_id
         coasting = (self._reid.state is ReidState.TRACKING and target_id in live
                     and live[target_id].detection_index is None)
-        if coasting:
+        nearest = min(tracks, key=lambda t: np.hypot(*odom_to_base(t.position, frame.odom.pose)[0]),
+                      default=None)
+        waiting = self._reid.state is ReidState.INITIAL and nearest is not None and nearest not in matched
+        if coasting or waiting:
             reid = ReidOutput(self._reid.state, target_id,
                               self._target.score if self._target else None, {})
         else:
@@ -135,7 +145,10 @@ class Pipeline:
             frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score)
         return reid
 
-    def _control(self, now: float, odom: Odometry) -> Command:
+    def _control(self, now: float, odom: Odometry, hold: bool) -> Command:
+        if hold:
+            self._controller.reset()
+            return Command.zero()
         return self._controller.step(now, target_in_base(self._target, now, odom))
 
 

@@ -138,7 +138,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
             pipeline.controller, distance=scenario.follow.distance))
         follower = PipelineFollower(robot, pipeline, seed)
-    scoring = PipelineMetrics(world.target_index, scenario.detector.min_visible_fraction)
+    scoring = PipelineMetrics(world.target_index, scenario.detector, scenario.camera.resolution[1])
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
     frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None
     captures: dict[int, Capture] = {}
@@ -156,9 +156,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
                         captures[capture.seq] = capture
                 if frame is None:
                     break
-                command, produced = follower.step(frame)
-                if robot.now() < scenario.follow.start_after:
-                    command = Command.zero()
+                command, produced = follower.step(frame, hold=robot.now() < scenario.follow.start_after)
                 robot.send(command)
                 capture = captures.pop(frame.seq)
                 if produced is not None:

@@ -1,7 +1,8 @@
 """What drives the simulated robot: the ground-truth oracle or the MPF pipeline.
 
-Both take one delivered frame at a time and return a command with what they
-produced for the logs (None for the oracle, the PipelineOutput for the pipeline).
+Both take one delivered frame at a time (and whether the robot must hold still) and
+return a command with what they produced for the logs (None for the oracle, the
+PipelineOutput for the pipeline).
 """
 from __future__ import annotations
 
@@ -24,8 +25,11 @@ class OracleFollower:
         self.world = world
         self.controller = FollowController(cfg)
 
-    def step(self, frame: Frame) -> tuple[Command, None]:
+    def step(self, frame: Frame, hold: bool) -> tuple[Command, None]:
         world = self.world
+        if hold:
+            self.controller.reset()
+            return Command.zero(), None
         robot, _, _ = world.robot.ground_truth()
         target = world.people[world.target_index]
         pose = target.pose()
@@ -44,6 +48,6 @@ class PipelineFollower:
         self.pipeline = Pipeline(cfg, lambda frame: detector.detect(robot.delivered_truth),
                                  np.random.default_rng([seed, 0x9E1D]))
 
-    def step(self, frame: Frame) -> tuple[Command, PipelineOutput]:
-        out = self.pipeline.step(frame, self.robot.now(), self.robot.odometry())
+    def step(self, frame: Frame, hold: bool) -> tuple[Command, PipelineOutput]:
+        out = self.pipeline.step(frame, self.robot.now(), self.robot.odometry(), hold)
         return out.command, out

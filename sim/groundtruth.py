@@ -21,7 +21,10 @@ class PersonView:
     """One person in one frame.
 
     box : visible box [u_tl, v_tl, u_br, v_br] (px) from segmentation, or None.
-    visible_fraction : visible pixels / unoccluded, unclipped silhouette pixels, in [0, 1].
+    visible_fraction : visible pixels / unoccluded, unclipped silhouette pixels, in [0, 1]
+                       (lowered by occlusion and by leaving the image).
+    unoccluded_fraction : visible pixels / silhouette pixels inside the image, in [0, 1]
+                          (lowered by occlusion only: what matters to a detector).
     full_box : box of the unoccluded, unclipped silhouette (px), or None when the person
                is behind the camera.
     """
@@ -30,6 +33,7 @@ class PersonView:
     visible_fraction: float
     pixels: int
     full_box: np.ndarray | None = None
+    unoccluded_fraction: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -70,9 +74,10 @@ def visible_boxes(labels: np.ndarray, n_people: int) -> tuple[list[np.ndarray | 
 
 
 def silhouette(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics,
-               near: float = 0.05) -> tuple[int, np.ndarray | None]:
-    """Pixel area and box [u_tl, v_tl, u_br, v_br] of the union of the projected convex
-    parts, not clipped to the image; (0, None) when nothing is in front of the camera."""
+               near: float = 0.05) -> tuple[int, int, np.ndarray | None]:
+    """Pixel area (all, and inside the image) and box [u_tl, v_tl, u_br, v_br] of the
+    union of the projected convex parts, not clipped to the image; (0, 0, None) when
+    nothing is in front of the camera."""
     hulls = []
     for part in parts_world:
         opt = pose.to_optical(part)
@@ -83,17 +88,19 @@ def silhouette(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrins
         v = k.fy * opt[:, 1] / opt[:, 2] + k.cy
         hulls.append(cv2.convexHull(np.stack([u, v], 1).astype(np.float32)).reshape(-1, 2))
     if not hulls:
-        return 0, None
+        return 0, 0, None
     allpts = np.concatenate(hulls)
     box = np.concatenate([allpts.min(0), allpts.max(0)]).astype(float)
     lo = np.floor(allpts.min(0)).astype(int)
     size = np.ceil(allpts.max(0)).astype(int) - lo + 1
     if size.prod() > 64 * k.width * k.height:  # absurdly close: count hull areas
-        return int(sum(cv2.contourArea(h) for h in hulls)), box
+        return int(sum(cv2.contourArea(h) for h in hulls)), k.width * k.height, box
     canvas = np.zeros((size[1], size[0]), np.uint8)
     for hull in hulls:
         cv2.fillConvexPoly(canvas, np.round(hull - lo).astype(np.int32), 1)
-    return int(np.count_nonzero(canvas)), box
+    u0, v0 = max(-lo[0], 0), max(-lo[1], 0)
+    inside = canvas[v0:max(k.height - lo[1], 0), u0:max(k.width - lo[0], 0)]
+    return int(np.count_nonzero(canvas)), int(np.count_nonzero(inside)), box
 
 
 def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: CameraPose,
@@ -102,10 +109,11 @@ def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: Camera
     boxes, counts = visible_boxes(labels, len(parts))
     views = []
     for box, count, person_parts in zip(boxes, counts, parts):
-        full, full_box = silhouette(person_parts, pose, k)
+        full, inside, full_box = silhouette(person_parts, pose, k)
         if box is None:
-            views.append(PersonView(None, 0.0, 0, full_box))
+            views.append(PersonView(None, 0.0, 0, full_box, 0.0))
             continue
         fraction = min(1.0, count / full) if full > 0 else 1.0
-        views.append(PersonView(box, float(fraction), int(count), full_box))
+        unoccluded = min(1.0, count / inside) if inside > 0 else 1.0
+        views.append(PersonView(box, float(fraction), int(count), full_box, float(unoccluded)))
     return views

@@ -1,9 +1,9 @@
 """Scoring the pipeline against ground truth, frame by frame.
 
 The pipeline's target is identified with the person whose visible box overlaps the
-target track's box most (IoU >= 0.3); the target counts as visible in a frame when its
-visible fraction reaches the detector's ``min_visible_fraction`` (what a detector can
-find at all).
+target track's box most (IoU >= 0.3); the target counts as visible in a frame when the
+simulated detector could find it at all (``sim.detector.model.detectable``: unoccluded
+enough and tall enough), misses and noise aside.
 """
 from __future__ import annotations
 
@@ -15,6 +15,9 @@ import numpy as np
 from mpf.pipeline import STAGES, PipelineOutput
 from mpf.tracker.geometry import iou_matrix, odom_to_base
 from mpf.types import Pose2D
+from sim.detector import DetectorNoise
+from sim.detector.config import px_scale
+from sim.detector.model import detectable
 from sim.groundtruth import PersonView
 
 MIN_IOU = 0.3
@@ -42,7 +45,8 @@ class PipelineMetrics:
     """Accumulates per delivered frame; ``summary()`` gives the metrics.json keys."""
 
     target_index: int
-    min_visible_fraction: float
+    detector: DetectorNoise
+    image_height: int
     visible_frames: int = 0
     correct_frames: int = 0
     wrong_person_seconds: float = 0.0
@@ -66,7 +70,7 @@ class PipelineMetrics:
         for stage, ms in out.ms.items():
             self.stage_ms[stage].append(ms)
         truth = views[self.target_index]
-        visible = truth.box is not None and truth.visible_fraction >= self.min_visible_fraction
+        visible = detectable(truth, self.detector, px_scale(self.image_height))
         target = out.target
         identity = identify(target.box if target is not None else None, views)
         self.visible_frames += int(visible)

@@ -15,6 +15,9 @@ from sim.humans import Person, add_person, derive_lookalike
 from sim.robot import BASE_LINK_BODY, CAMERA_LINK_BODY, add_dingo, camera_mount
 from sim.scenario import Scenario, check_geometry
 
+NEAR_CLIP = 0.02
+"""Near clipping distance of the camera (m): a person 0.3 m away is still rendered."""
+
 
 def person_appearances(scenario: Scenario, rng: np.random.Generator) -> dict:
     """Final appearance per person name, look-alikes derived from their originals."""
@@ -53,6 +56,8 @@ class World:
         for person in scenario.people:
             add_person(spec, person, appearances[person.name])
         self.model = spec.compile()
+        # MuJoCo's near clip is znear * extent: keep it at NEAR_CLIP metres, not tens of cm
+        self.model.vis.map.znear = NEAR_CLIP / self.model.stat.extent
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.robot = DingoBase(self.model, self.data, scenario.robot)

@@ -9,4 +9,4 @@ def test_readme_scenario_field_table_matches_the_code():
     text = README.read_text()
     begin, end = "<!-- scenario-fields:begin -->", "<!-- scenario-fields:end -->"
     table = text[text.index(begin) + len(begin):text.index(end)].strip()
-    assert table == markdown(), "regenerate with: .venv/bin/python experiments/scenario_fields.py"
+    assert table == markdown(), "regenerate with: .venv/bin/python -m experiments.update_readme"

@@ -34,6 +34,10 @@ class FollowConfig:
         doc="yaw rate limit (the Dingo's is 4.0)", unit="rad/s", range=(0.0, 4.0)))
     max_acc_v: float = field(default=1.0, metadata=dict(doc="forward acceleration limit", unit="m/s^2", range=(0.01, 1.0)))
     max_acc_w: float = field(default=2.0, metadata=dict(doc="yaw acceleration limit", unit="rad/s^2", range=(0.01, 2.0)))
+    stop_distance: float = field(default=0.65, metadata=dict(
+        doc="forward speed is capped so the robot can stop (at max_acc_v) before the target is "
+            "this close (0.65 m: the Dingo's bumper 0.28 m, a body 0.2-0.25 m, 0.15 m to spare)",
+        unit="m", range=(0.2, 5.0)))
     reverse: bool = field(default=False, metadata=dict(doc="back away when the target is closer than distance"))
     drive_bearing: float = field(default=math.radians(45.0), metadata=dict(
         doc="drive forward only while |bearing| is below this", unit="rad", range=(0.0, math.pi)))
@@ -49,7 +53,7 @@ class FollowConfig:
 
 REFERENCE_CODE = FollowConfig(
     distance=1.0, distance_pid=PidGains(kp=0.1), heading_pid=PidGains(kp=0.1), feedforward=0.0,
-    max_v=0.1, max_w=0.1, max_acc_v=1.0, max_acc_w=2.0)
+    max_v=0.1, max_w=0.1, max_acc_v=1.0, max_acc_w=2.0, stop_distance=0.2)
 """The released reference code's controller: w = clip(0.1 atan2(y, x), +-0.1),
 v = clip(0.1 (x - 1.0), 0, 0.1) while |bearing| < 45 deg, no reversing, 0.5 s stale stop."""
 
@@ -103,6 +107,7 @@ class FollowController:
             v += cfg.feedforward * float(target.velocity[0])
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
+        v = min(v, math.sqrt(2.0 * cfg.max_acc_v * max(x - cfg.stop_distance, 0.0)))
         if not cfg.reverse:
             v = max(v, 0.0)
         return Command(v, w)

@@ -20,17 +20,18 @@ def px_scale(image_height: int) -> float:
 class DetectorNoise:
     """What a real CNN person detector (YOLOX-s class person) gets wrong.
 
-    Miss probability of a detectable person with visible fraction f and visible box
+    Miss probability of a detectable person with unoccluded fraction f (visible share of
+    the body's in-image silhouette) and visible box
     height h (px, scaled to the image):
         p_miss = clip(miss_base + miss_occlusion * (1 - f)^2 + miss_small * s, 0, 1),
         s = clip((small_height_px - h) / (small_height_px - min_height_px), 0, 1).
-    Score of a true detection, badness b = max(occlusion o, s), o = (1 - f) / (1 - min_visible_fraction):
+    Score of a true detection, badness b = max(occlusion o, s), o = (1 - f) / (1 - min_visible_fraction) with f the unoccluded fraction:
         score = clip(score_max - (score_max - score_min) * b + score_std * N(0, 1), 0, 1),
     then detections with score <= score_threshold are dropped.
     """
 
     min_visible_fraction: float = field(default=0.15, metadata=dict(
-        doc="a person less visible than this is never detected", range=(0.0, 1.0)))
+        doc="a person whose in-image silhouette is less visible than this (occlusion) is never detected", range=(0.0, 1.0)))
     min_height_px: float = field(default=20.0, metadata=dict(
         doc="a person whose visible box is shorter than this is never detected (at 360 px image height)",
         unit="px", range=(0.0, 1000.0)))
@@ -40,7 +41,7 @@ class DetectorNoise:
     miss_base: float = field(default=0.02, metadata=dict(
         doc="miss probability of a fully visible, large person", range=(0.0, 1.0)))
     miss_occlusion: float = field(default=0.5, metadata=dict(
-        doc="miss probability added times (1 - visible fraction)^2", range=(0.0, 1.0)))
+        doc="miss probability added times (1 - unoccluded fraction)^2", range=(0.0, 1.0)))
     miss_small: float = field(default=0.4, metadata=dict(
         doc="miss probability added at min_height_px, falling linearly to 0 at small_height_px",
         range=(0.0, 1.0)))

@@ -15,11 +15,14 @@ MIN_BOX_PX = 2.0
 
 
 def detectable(view: PersonView, cfg: DetectorNoise, scale: float) -> bool:
-    """Whether the detector can see the person at all (visible enough and tall enough)."""
+    """Whether the detector can see the person at all (unoccluded enough and tall enough).
+
+    Occlusion is measured on the part of the body inside the image: a detector finds a
+    person cut by the image border (the torso filling the view at close range)."""
     if view.box is None:
         return False
     height = view.box[3] - view.box[1]
-    return view.visible_fraction >= cfg.min_visible_fraction and height >= cfg.min_height_px * scale
+    return view.unoccluded_fraction >= cfg.min_visible_fraction and height >= cfg.min_height_px * scale
 
 
 def smallness(height: float, cfg: DetectorNoise, scale: float) -> float:
@@ -32,7 +35,7 @@ def smallness(height: float, cfg: DetectorNoise, scale: float) -> float:
 
 def miss_probability(view: PersonView, cfg: DetectorNoise, scale: float) -> float:
     """p_miss = clip(miss_base + miss_occlusion (1 - f)^2 + miss_small * smallness, 0, 1)."""
-    occluded = 1.0 - view.visible_fraction
+    occluded = 1.0 - view.unoccluded_fraction
     small = smallness(view.box[3] - view.box[1], cfg, scale)
     return min(1.0, max(0.0, cfg.miss_base + cfg.miss_occlusion * occluded ** 2 + cfg.miss_small * small))
 
@@ -40,7 +43,7 @@ def miss_probability(view: PersonView, cfg: DetectorNoise, scale: float) -> floa
 def mean_score(view: PersonView, cfg: DetectorNoise, scale: float) -> float:
     """score_max - (score_max - score_min) * max(normalised occlusion, smallness)."""
     span = 1.0 - cfg.min_visible_fraction
-    occlusion = (1.0 - view.visible_fraction) / span if span > 0.0 else 0.0
+    occlusion = (1.0 - view.unoccluded_fraction) / span if span > 0.0 else 0.0
     badness = min(1.0, max(occlusion, smallness(view.box[3] - view.box[1], cfg, scale)))
     return cfg.score_max - (cfg.score_max - cfg.score_min) * badness
 

@@ -1,8 +1,8 @@
 description: >
   Demo: follow the target down a corridor with pillars while a look-alike (same
   trousers, different top) crosses between robot and target and a third person comes
-  out of a side opening; the target stops, turns and walks up to 0.6 m from the robot.
-duration: 40.0
+  out of a side opening; the target pauses and walks on to the corridor's end.
+duration: 36.0
 arena:
   type: corridor
   lighting: {intensity: {uniform: [0.85, 1.15]}}
@@ -14,32 +14,28 @@ camera:
   latency: 0.066
 follow:
   target: alice
-  distance: 1.0
+  distance: 1.5
 people:
   - name: alice
     body: mesh
-    height: 1.68
-    shoulder_width: 0.44
+    height: 1.78
+    shoulder_width: 0.51
     appearance: {top: red, top_pattern: stripes, pattern_colour: white, bottom: denim, hair_colour: hair_brown}
     start: {x: 2.0, y: 0.0, yaw: 0.0}
     path:
       - {wait: 2.0}
-      - {to: [7.0, -0.3], speed: 1.0}
-      - {to: [10.5, 0.6], speed: 1.0}
-      - {to: [14.5, 0.0], speed: 1.0}
-      - {wait: 2.0}
-      - {turn: 3.1416}
-      - {approach_robot: 0.6, speed: 0.8}
+      - {to: [7.0, -0.3], speed: 0.75}
+      - {to: [10.5, 0.6], speed: 0.75}
+      - {to: [14.5, 0.0], speed: 0.75}
       - {wait: 3.0}
-      - {turn: 0.0}
-      - {to: [16.5, 0.3], speed: 1.0}
+      - {to: [16.5, 0.3], speed: 0.6}
   - name: bob
     body: mesh
     like: alice
     similarity: 0.5
     start: {x: 6.0, y: 3.5, yaw: -1.5708}
     path:
-      - {wait: 3.5}
+      - {wait: 5.9}
       - {to: [6.0, 1.6], speed: 1.0}
       - {to: [7.6, -0.9], speed: 1.2}
       - {to: [11.0, -0.9], speed: 1.2}

@@ -9,7 +9,7 @@ robot:
   start: {x: 0.0, y: 0.0, yaw: 0.0}
 follow:
   target: alice
-  distance: 1.0
+  distance: 1.5
 people:
   - name: alice
     body: mesh
@@ -19,14 +19,14 @@ people:
     speed_scale: {uniform: [0.9, 1.1]}
     path:
       - {wait: 2.0}
-      - {to: [4.8, 0.3], speed: 0.9}
-      - {to: [4.8, 2.4], speed: 0.9}
-      - {to: [1.0, 2.4], speed: 0.9}
-      - {to: [0.5, 0.6], speed: 0.8}
+      - {to: [4.8, 0.3], speed: 0.7}
+      - {to: [4.8, 2.4], speed: 0.7}
+      - {to: [1.0, 2.4], speed: 0.7}
+      - {to: [0.5, 0.6], speed: 0.7}
       - {wait: 1.0}
       - {approach_robot: 0.5, speed: 0.6}
       - {wait: 3.0}
-      - {to: [3.0, -0.3], speed: 1.0}
+      - {to: [3.0, -0.3], speed: 0.7}
   - name: twin
     body: mesh
     like: alice

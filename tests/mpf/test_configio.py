@@ -80,3 +80,11 @@ def test_read_yaml_refuses_object_tags_and_bad_bytes(tmp_path):
         read_yaml(binary)
     with pytest.raises(ConfigError, match="missing.yaml: file not found"):
         read_yaml(tmp_path / "missing.yaml")
+
+
+def test_load_over_a_base_keeps_the_bases_values_for_missing_fields():
+    base = Outer(inner=Inner(x=5.0, kind="b"), name="base")
+    cfg = load(Outer, {"inner": {"x": 7}}, "f.yaml", base=base)
+    assert cfg == Outer(inner=Inner(x=7.0, kind="b"), name="base")
+    with pytest.raises(ConfigError, match="inner.zz: unknown field"):
+        load(Outer, {"inner": {"zz": 1}}, "f.yaml", base=base)

@@ -21,14 +21,22 @@ def scene(rects, size=(H, W), depth=3.0, keypoints=None) -> FrameTruth:
     """People as filled rectangles [u0, v0, u1, v1] (int px), later ones in front.
 
     Visible fraction = visible pixels / rectangle area inside and outside the image;
+    unoccluded fraction = visible pixels / rectangle area inside the image;
     keypoints default to a neck at 18 % below the top and ankles at the bottom corners.
     """
     labels = np.full(size, -1, dtype=int)
     for k, (u0, v0, u1, v1) in enumerate(rects):
         labels[max(v0, 0):v1, max(u0, 0):u1] = k
     boxes, counts = visible_boxes(labels, len(rects))
-    views = tuple(PersonView(box, float(c) / ((r[2] - r[0]) * (r[3] - r[1])) if box is not None else 0.0,
-                             int(c)) for box, c, r in zip(boxes, counts, rects))
+    def area(u0, v0, u1, v1):
+        return max(u1 - u0, 0) * max(v1 - v0, 0)
+
+    def inside(u0, v0, u1, v1):
+        return area(max(u0, 0), max(v0, 0), min(u1, size[1]), min(v1, size[0]))
+
+    views = tuple(PersonView(box, float(c) / area(*r) if box is not None else 0.0, int(c), None,
+                             float(c) / inside(*r) if box is not None else 0.0)
+                  for box, c, r in zip(boxes, counts, rects))
     if keypoints is None:
         keypoints = np.array([[[0.5 * (u0 + u1), v0 + 0.18 * (v1 - v0), depth],
                                [u0 + 0.25 * (u1 - u0), v1 - 3.0, depth],

@@ -92,7 +92,7 @@ def _mutations():
         ("bad resolution", edit(lambda d: d["camera"].update(resolution=[640, 480])), "resolution 640x480 is not allowed"),
         ("inverted range", edit(lambda d: d["people"][2].update(speed_scale={"uniform": [1.2, 0.8]})),
          "people[2].speed_scale: range [1.2, 0.8] is inverted"),
-        ("unknown step", edit(lambda d: d["people"][0]["path"].append({"fly": 3})), "people[0].path[10]: mapping with keys ['fly']"),
+        ("unknown step", edit(lambda d: d["people"][0]["path"].insert(0, {"fly": 3})), "people[0].path[0]: mapping with keys ['fly']"),
         ("look-alike cycle", edit(lambda d: d["people"][0].update(like="bob")), "makes a cycle of look-alikes"),
         ("fps", edit(lambda d: d["camera"].update(fps=25)), "camera.fps: 25 is not allowed; expected one of 6, 15, 30"),
     ]
@@ -125,7 +125,7 @@ def test_unparseable_scenario_files_are_rejected(tmp_path, capsys, text, message
 def test_unknown_scenario_name_lists_the_builtin_ones(tmp_path, capsys):
     assert run(["nosuchscene", "--out", tmp_path / "out"]) == 2
     err = capsys.readouterr().err
-    assert "unknown scenario 'nosuchscene'; built-in: default," in err and "room_lookalike" in err
+    assert "unknown scenario 'nosuchscene'; built-in: close_range, default," in err and "room_lookalike" in err
 
 
 def test_a_killed_run_leaves_a_readable_groundtruth_log(tmp_path):

@@ -96,6 +96,17 @@ def test_cylinder_person_box_width_is_fx_width_over_distance(tmp_path, distance)
     assert box[2] - box[0] == pytest.approx(expected, rel=0.05)
 
 
+@pytest.mark.parametrize("arena", ["open", "corridor"])
+def test_a_person_at_arms_length_is_rendered_not_clipped(tmp_path, arena):
+    world = build(tmp_path, scenes.scenario([scenes.person("c", 0.45, 0.0, yaw=math.pi)],
+                                            arena={"type": arena}))
+    renderer = Renderer(world.model, world.scenario.camera)
+    world.update_people()
+    mujoco.mj_forward(world.model, world.data)
+    labels = label_image(renderer.render_geom_ids(world.data), world.geom_to_person)
+    assert (labels == 0).mean() > 0.5  # the torso fills most of the view
+
+
 def _widths_times_range(world: World, renderer: Renderer, seconds: float) -> np.ndarray:
     out = []
     k = world.camera.intrinsics
