@@ -17,6 +17,8 @@ from typing import Literal
 import cv2
 import numpy as np
 
+from mpf.configio import ConfigError
+
 from mpf.perception.boxes import clip_boxes, nms
 from mpf.types import Detection
 
@@ -119,7 +121,7 @@ class YoloxOnnxDetector:
             raise ValueError("YOLOX detector needs model_path (a YOLOX .onnx file)")
         path = Path(cfg.model_path).expanduser()
         if not path.is_file():
-            raise FileNotFoundError(f"YOLOX model file not found: {path}")
+            raise ConfigError(str(path), "", "YOLOX model file not found")
         try:
             import onnxruntime as ort
         except ImportError:
@@ -128,13 +130,17 @@ class YoloxOnnxDetector:
         options.intra_op_num_threads = cfg.threads
         options.inter_op_num_threads = 1
         self.cfg = cfg
-        self._session = ort.InferenceSession(str(path), sess_options=options,
-                                             providers=["CPUExecutionProvider"])
+        try:
+            self._session = ort.InferenceSession(str(path), sess_options=options,
+                                                 providers=["CPUExecutionProvider"])
+        except Exception as exc:  # onnxruntime raises its own exception types for bad files
+            reason = " ".join(str(exc).split())[:200]
+            raise ConfigError(str(path), "", f"not a loadable ONNX model ({reason})") from None
         model_input = self._session.get_inputs()[0]
         static = [d for d in model_input.shape[2:] if isinstance(d, int)]
         if len(static) == 2 and tuple(static) != tuple(cfg.input_size):
-            raise ValueError(f"{path}: model input is (height, width) {tuple(static)}, "
-                             f"config input_size is {tuple(cfg.input_size)}")
+            raise ConfigError(str(path), "", f"model input is (height, width) {tuple(static)}, "
+                              f"config input_size is {tuple(cfg.input_size)}")
         self._input_name = model_input.name
 
     def detect(self, image: np.ndarray) -> list[Detection]:

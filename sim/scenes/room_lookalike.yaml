@@ -9,7 +9,7 @@ robot:
   start: {x: 0.0, y: 0.0, yaw: 0.0}
 follow:
   target: alice
-  distance: 1.5
+  distance: 1.0
 people:
   - name: alice
     body: mesh

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from mpf.configio import ConfigError
+
 from mpf.perception.detector import DetectorConfig, make_detector
 from mpf.perception.yolox import (PAD_VALUE, YoloxConfig, YoloxOnnxDetector, anchor_grid, decode,
                                   letterbox, preprocess)
@@ -161,7 +163,7 @@ def test_preprocess_channel_order_and_range(order, first):
 
 def test_missing_model_and_size_mismatch(tmp_path):
     missing = tmp_path / "nope.onnx"
-    with pytest.raises(FileNotFoundError, match="nope.onnx"):
+    with pytest.raises(ConfigError, match="nope.onnx"):
         make_detector(DetectorConfig(kind="yolox", yolox=YoloxConfig(model_path=str(missing))))
     path = tmp_path / "tiny.onnx"
     path.write_bytes(_onnx_model(_rows(False)[None], INPUT))

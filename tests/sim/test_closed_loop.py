@@ -1,0 +1,42 @@
+"""The MPF pipeline driving the simulated robot, scored against ground truth."""
+import json
+
+import pytest
+
+from mpf.cli import main
+
+
+def run(tmp_path, scenario: str, variant: str) -> dict:
+    out = tmp_path / f"{scenario}_{variant}"
+    assert main(["run", scenario, "--pipeline", variant, "--out", str(out), "--quiet"]) == 0
+    return json.loads((out / "metrics.json").read_text())
+
+
+def test_width_grr_follows_the_default_scenario_to_the_end(tmp_path):
+    m = run(tmp_path, "default", "WIDTH_GRR")
+    assert m["target_correct_ratio"] >= 0.95
+    assert m["collisions"] == 0 and m["obstacle_contacts"] == 0
+    assert m["mean_follow_distance_error_m"] <= 0.3
+    assert m["sim_seconds"] == pytest.approx(36.0)
+    assert set(m["ms_per_frame"]) == {"detect", "features", "track", "reid", "control"}
+
+
+def test_at_close_range_width_tracking_keeps_the_target_and_height_tracking_loses_it(tmp_path):
+    width = run(tmp_path, "close_range", "WIDTH_GRR")
+    height = run(tmp_path, "close_range", "HEIGHT_CCF")
+    assert width["target_correct_ratio"] >= 0.8
+    assert height["target_correct_ratio"] <= 0.7
+    assert height["target_lost_seconds"] >= width["target_lost_seconds"] + 4.0
+    assert width["collisions"] == 0
+
+
+def test_unknown_variant_and_bad_config_stop_with_exit_code_2(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["run", "default", "--pipeline", "FAST_GRR", "--out", str(out), "--quiet"]) == 2
+    assert "unknown variant 'FAST_GRR'" in capsys.readouterr().err
+    bad = tmp_path / "p.yaml"
+    bad.write_text("reid: {state_machine: {id_frames: 0}}\n")
+    assert main(["run", "default", "--config", str(bad), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "reid.state_machine.id_frames" in err and len(err.splitlines()) == 1
+    assert not out.exists()
