@@ -32,9 +32,11 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="print performance figures")
-    p.add_argument("what", choices=["sim"], help="sim: physics, rendering and real-time factor")
+    p.add_argument("what", choices=["sim", "pipeline"],
+                   help="sim: physics, rendering and real-time factor; pipeline: ms/frame per stage on one core")
     p.add_argument("--scenario", default="default")
-    p.add_argument("--seconds", type=float, default=20.0, help="sim seconds of each oracle episode")
+    p.add_argument("--variant", default="WIDTH_GRR", help="pipeline variant for `bench pipeline`")
+    p.add_argument("--seconds", type=float, default=20.0, help="sim seconds of each episode")
 
 
 def build_parser() -> argparse.ArgumentParser:

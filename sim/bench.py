@@ -1,4 +1,5 @@
-"""`mpf bench sim`: physics rate, render cost and real-time factor of the simulator.
+"""`mpf bench sim` (physics rate, render cost, real-time factor of the simulator) and
+`mpf bench pipeline` (per-stage cost of the MPF pipeline in closed loop).
 
 Figures are medians of repeated measurements in one run; the real-time factor is
 measured in child processes pinned to one core (1 render thread) and to two cores.
@@ -6,6 +7,7 @@ measured in child processes pinned to one core (1 render thread) and to two core
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import os
 import subprocess
@@ -16,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mpf.pipeline import STAGES
 from mpf.types import Command
 from sim.camera import Renderer
 from sim.scenario import load_scenario, resolve_scenario
@@ -46,18 +49,40 @@ def render_ms(world: World, repeats: int = 40) -> tuple[float, float]:
     return 1000 * float(np.median(rgb_times)), 1000 * float(np.median(seg_times))
 
 
-def episode_rtf(scenario: str, seconds: float, cores: list[int]) -> dict:
-    """Run an oracle episode in a child process pinned to ``cores``; its metrics."""
+def pinned_episode(scenario: str, seconds: float, cores: list[int], extra: tuple[str, ...] = ()) -> tuple[dict, list[dict]]:
+    """Run an episode in a child process pinned to ``cores`` (one render thread per core);
+    its metrics and, for pipeline runs, its frames.csv rows."""
     env = dict(os.environ, LP_NUM_THREADS=str(len(cores)), OMP_NUM_THREADS="1")
     with tempfile.TemporaryDirectory() as out:
-        code = ("import os, sys; os.sched_setaffinity(0, %r); from mpf.cli import main; "
-                "sys.exit(main(['run', %r, '--seconds', %r, '--out', %r, '--quiet']))"
-                % (set(cores), scenario, str(seconds), out))
+        args = ["run", scenario, "--seconds", str(seconds), "--out", out, "--quiet", *extra]
+        code = "import os, sys; os.sched_setaffinity(0, %r); from mpf.cli import main; sys.exit(main(%r))" % (
+            set(cores), args)
         subprocess.run([sys.executable, "-c", code], env=env, check=True, stdout=subprocess.DEVNULL)
-        return json.loads((Path(out) / "metrics.json").read_text())
+        frames = Path(out) / "frames.csv"
+        rows = list(csv.DictReader(frames.open())) if frames.exists() else []
+        return json.loads((Path(out) / "metrics.json").read_text()), rows
+
+
+def bench_pipeline(args: argparse.Namespace) -> int:
+    """Per-stage ms/frame of the pipeline in a closed-loop episode on one core."""
+    m, rows = pinned_episode(args.scenario, args.seconds, [0], ("--pipeline", args.variant))
+    people = len(load_scenario(args.scenario)[0].people)
+    print(f"pipeline {args.variant} on {args.scenario} ({people} people, 640x360), one core, "
+          f"torch and render threads 1, {len(rows)} frames:")
+    stages = [f"ms_{s}" for s in STAGES]
+    totals = np.array([[float(r[c]) for c in stages] for r in rows if r["ms_detect"]])
+    for i, stage in enumerate(STAGES):
+        print(f"  {stage:<9} median {np.median(totals[:, i]):7.2f} ms   p90 {np.percentile(totals[:, i], 90):7.2f} ms")
+    per_frame = totals.sum(1)
+    print(f"  {'total':<9} median {np.median(per_frame):7.2f} ms   p90 {np.percentile(per_frame, 90):7.2f} ms"
+          f"   (target <= 15 ms)")
+    print(f"  episode real-time factor {m['real_time_factor']:.2f}, target_correct_ratio {m['target_correct_ratio']}")
+    return 0
 
 
 def bench_command(args: argparse.Namespace) -> int:
+    if args.what == "pipeline":
+        return bench_pipeline(args)
     scenario, source = load_scenario(args.scenario)
     world = World(resolve_scenario(scenario, 0), source, 0)
     cam = scenario.camera
@@ -69,7 +94,7 @@ def bench_command(args: argparse.Namespace) -> int:
     rgb, seg = render_ms(world)
     print(f"render: RGB {rgb:.1f} ms/frame, segmentation {seg:.1f} ms/frame (median of 40)")
     for label, cores in (("1 thread, 1 core ", [0]), ("2 threads, 2 cores", [0, 1])):
-        m = episode_rtf(args.scenario, args.seconds, cores)
+        m, _ = pinned_episode(args.scenario, args.seconds, cores)
         parts = ", ".join(f"{k} {v:.1f}" for k, v in m["sim_ms_per_frame"].items())
         print(f"oracle episode, {label}: real-time factor {m['real_time_factor']:.2f} "
               f"({m['sim_seconds']:.0f} sim s in {m['wall_seconds']:.1f} s; ms/frame: {parts})")
