@@ -124,7 +124,6 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError("--seconds", "", f"{seconds!r} is not allowed; need a positive number")
     world = World(resolve_scenario(scenario, seed), source, seed)
-    prepare_output(out, overwrite)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance)
 
     def on_tick(w: World) -> None:
@@ -137,7 +136,8 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     else:
         pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
             pipeline.controller, distance=scenario.follow.distance))
-        follower = PipelineFollower(robot, pipeline, seed)
+        follower = PipelineFollower(robot, pipeline, seed)  # loads weights: bad files fail here
+    prepare_output(out, overwrite)
     scoring = PipelineMetrics(world.target_index, scenario.detector, scenario.camera.resolution[1])
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
     frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None

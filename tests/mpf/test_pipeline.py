@@ -134,3 +134,15 @@ def test_the_robot_side_package_never_imports_the_simulator():
             "print(bad); sys.exit(1 if bad else 0)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_reference_codes_controller_is_available_as_a_config():
+    from pathlib import Path
+
+    from mpf.controller.follow import REFERENCE_CODE
+    path = Path(__file__).parents[2] / "experiments" / "configs" / "reference_controller.yaml"
+    assert load_pipeline_config("WIDTH_GRR", path).controller == REFERENCE_CODE
+    ctl = FollowController(REFERENCE_CODE)
+    for i in range(100):
+        cmd = ctl.step(0.05 * i, TargetInBase(0.05 * i, np.array([3.0, 1.0])))
+    assert cmd.v == pytest.approx(0.1) and cmd.w == pytest.approx(0.1 * math.atan2(1.0, 3.0))

@@ -1,0 +1,225 @@
+"""PersonFollowingEnv: a Gymnasium env over one scenario of the simulator.
+
+One step is one camera frame: the action (a base command) is sent when a frame is
+observed and holds until the next one. ``image`` and ``pipeline`` modes run SimRobot
+(rendering, effects, latency: a step ends when the next frame is delivered);
+``state`` mode steps the same world without any rendering (FrameClock: a step ends at
+the next frame time). The target counts as in view when its delivered frame shows any
+of it (image, pipeline) or when its axis projects inside the image width (state, no
+occlusion). Reward terms: sim.gym.reward.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import error, spaces
+
+from mpf.pipeline import PipelineConfig
+from mpf.reid.state_machine import ReidState
+from mpf.types import Command
+from mpf.variants import variant_config
+from sim.backend import SimRobot
+from sim.camera import Renderer
+from sim.followers import PipelineFollower
+from sim.gym.clock import FrameClock
+from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, in_view, observation_space,
+                                  pipeline_observation, state_observation, true_target)
+from sim.gym.reward import RewardConfig, StepOutcome, distance_error, reward_terms
+from sim.scenario import builtin_names, load_scenario, resolve_scenario
+from sim.world import World
+
+LOST_LIMIT = 5.0
+"""Default time (s) the target may stay out of view before the episode terminates."""
+
+
+class PersonFollowingEnv(gym.Env):
+    """Follow the scenario's target with base commands (v m/s, w rad/s).
+
+    scenario : built-in scenario name (sim.scenario.builtin_names()) or a YAML path.
+    obs_mode : "image", "pipeline" or "state" (spaces: sim.gym.observations).
+    render_mode : None or "rgb_array" (the camera image).
+    normalized_actions : actions in [-1, 1]^2 scaled to the robot's limits max_v, max_w;
+        otherwise the action box is [-max_v, max_v] x [-max_w, max_w]. Actions are clipped
+        to the box. Before the scenario's ``follow.start_after`` every command is zero.
+    lost_limit : terminate once the target has been out of view longer than this (s).
+    duration : episode length (s); default the scenario's ``duration``.
+    noise : perception noise of the ``state`` observation.
+    reward : weights of the reward terms.
+    pipeline : variant name (mpf.variants) or PipelineConfig run in ``pipeline`` mode.
+
+    terminated: the robot touched a person, or the target was lost longer than
+    ``lost_limit``; truncated: less than one frame interval of ``duration`` remains.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
+
+    def __init__(self, scenario: str = "default", obs_mode: str = "state", render_mode: str | None = None,
+                 normalized_actions: bool = False, lost_limit: float = LOST_LIMIT,
+                 duration: float | None = None, noise: StateNoise | None = None,
+                 reward: RewardConfig | None = None, pipeline: str | PipelineConfig = "WIDTH_GRR"):
+        if obs_mode not in OBS_MODES:
+            raise error.UnsupportedMode(f"obs_mode {obs_mode!r} is not allowed; allowed: {', '.join(OBS_MODES)}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise error.UnsupportedMode(f"render_mode {render_mode!r} is not allowed; allowed: None, "
+                                        + ", ".join(self.metadata["render_modes"]))
+        if scenario not in builtin_names() and not Path(scenario).is_file():
+            raise error.Error(f"scenario {scenario!r} is not allowed; allowed: {', '.join(builtin_names())}, "
+                              "or the path of a scenario YAML file")
+        self._scenario, self._source = load_scenario(scenario)
+        cam = self._scenario.camera
+        self._duration = self._scenario.duration if duration is None else float(duration)
+        first_step_end = (0.0 if obs_mode == "state" else cam.latency) + 1.0 / cam.fps
+        if not (math.isfinite(self._duration) and self._duration >= first_step_end):
+            raise error.Error(f"duration {duration!r} is not allowed; need at least {first_step_end:.3f} s "
+                              "(one frame interval after the first frame)")
+        self.obs_mode, self.render_mode = obs_mode, render_mode
+        self.lost_limit = float(lost_limit)
+        self._noise = noise or StateNoise()
+        self._reward = reward or RewardConfig()
+        self._pipeline = None
+        if obs_mode == "pipeline":
+            self._pipeline = variant_config(pipeline) if isinstance(pipeline, str) else pipeline
+        self.metadata = {**self.metadata, "render_fps": cam.fps}
+        self._frame_dt, self._latency = 1.0 / cam.fps, cam.latency
+        limits = self._scenario.robot.limits
+        self._limits = np.array([limits.max_v, limits.max_w])
+        self._normalized = normalized_actions
+        bound = np.ones(2, np.float32) if normalized_actions else self._limits.astype(np.float32)
+        self.action_space = spaces.Box(-bound, bound, dtype=np.float32)
+        self.observation_space = observation_space(obs_mode, cam.resolution)
+        self.world: World | None = None
+        self._clock: SimRobot | FrameClock | None = None
+        self._renderer: Renderer | None = None
+
+    # ---- Gymnasium API ----
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """A new world from the scenario resolved with ``seed`` (default: drawn from the
+        env's generator); the first observation is the first frame."""
+        super().reset(seed=seed)
+        episode_seed = seed if seed is not None else int(self.np_random.integers(2 ** 31 - 1))
+        self._close_episode()
+        world = World(resolve_scenario(self._scenario, episode_seed), self._source, episode_seed)
+        self.world = world
+        if self.obs_mode == "state":
+            self._clock = FrameClock(world, self._duration, self._on_tick)
+            self._noise_rng = np.random.default_rng([episode_seed, 0x57A7E])
+        else:
+            self._clock = SimRobot(world, episode_seed, self._duration, self._on_tick)
+        self._follower = (PipelineFollower(self._clock, self._pipeline, episode_seed)
+                          if self.obs_mode == "pipeline" else None)
+        self._reid_state = ReidState.INITIAL
+        self._touched = [False, False]
+        self._lost_seconds = 0.0
+        self._visible = False
+        if not self._next_frame():
+            raise error.Error(f"no camera frame was delivered within {self._duration} s")
+        position, velocity = true_target(world)
+        self._error = distance_error(position, world.scenario.follow.distance)
+        info = {"time": world.time, "episode_seed": episode_seed, "target_in_view": self._visible}
+        return self._observe(position, velocity), info
+
+    def step(self, action):
+        if self._clock is None:
+            raise error.ResetNeeded("call reset() before step()")
+        world = self.world
+        follow = world.scenario.follow
+        holding = world.time < follow.start_after
+        self._clock.send(Command.zero() if holding else self._command(action))
+        self._touched = [False, False]
+        start = world.time
+        arrived = self._next_frame()
+        dt = world.time - start
+        position, velocity = true_target(world)
+        self._lost_seconds = 0.0 if self._visible else self._lost_seconds + dt
+        outcome = StepOutcome(dt, position, self._error, *self._touched, self._visible)
+        terms = reward_terms(self._reward, follow.distance, outcome)
+        self._error = distance_error(position, follow.distance)
+        reward = float(sum(terms.values()))
+        terminated = self._touched[0] or self._lost_seconds > self.lost_limit
+        truncated = not arrived or self._next_frame_time() > self._duration
+        info = {"time": world.time, "reward_terms": terms, "reward": reward,
+                "distance": float(np.hypot(*position)), "bearing": math.atan2(position[1], position[0]),
+                "target_in_view": self._visible, "lost_seconds": self._lost_seconds,
+                "touched_person": self._touched[0], "touched_obstacle": self._touched[1], "holding": holding}
+        return self._observe(position, velocity), reward, terminated, truncated, info
+
+    def render(self):
+        """The camera image (H, W, 3) uint8: the latest delivered frame, or in state mode
+        a frame rendered now (no effects); None without render_mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render() needs render_mode='rgb_array' at construction")
+            return None
+        if self.world is None:
+            raise error.ResetNeeded("call reset() before render()")
+        if self.obs_mode != "state":
+            return self._image.copy()
+        world = self.world
+        if self._renderer is None:
+            self._renderer = Renderer(world.model, world.scenario.camera, world.scenario.arena.lighting.shadows)
+        mujoco.mj_kinematics(world.model, world.data)
+        mujoco.mj_camlight(world.model, world.data)
+        return self._renderer.render_rgb(world.data)
+
+    def close(self) -> None:
+        """Release the renderers; safe to call twice."""
+        self._close_episode()
+        super().close()
+
+    # ---- internals ----
+
+    def _close_episode(self) -> None:
+        if isinstance(self._clock, SimRobot):
+            self._clock.close()
+        if self._renderer is not None:
+            self._renderer.close()
+        self._clock, self._renderer = None, None
+
+    def _command(self, action) -> Command:
+        a = np.clip(np.asarray(action, np.float64).reshape(2), self.action_space.low, self.action_space.high)
+        if self._normalized:
+            a = a * self._limits
+        return Command(float(a[0]), float(a[1]))
+
+    def _on_tick(self, world: World) -> None:
+        people, obstacle = world.touching()
+        self._touched[0] |= bool(people)
+        self._touched[1] |= obstacle
+
+    def _next_frame(self) -> bool:
+        """Advance to the next frame; updates what the frame shows. False at the end."""
+        world = self.world
+        if isinstance(self._clock, FrameClock):
+            if not self._clock.next_frame():
+                return False
+            self._visible = in_view(world.camera, true_target(world)[0])
+            return True
+        frame = self._clock.next_frame()
+        if frame is None:
+            return False
+        self._image, self._seq = frame.image, frame.seq
+        self._visible = self._clock.delivered_truth.views[world.target_index].box is not None
+        if self._follower is not None:
+            _, self._output = self._follower.step(frame, hold=world.time < world.scenario.follow.start_after)
+            if self._output.reid is not None:
+                self._reid_state = self._output.reid.state
+        return True
+
+    def _next_frame_time(self) -> float:
+        """When the next step would end at the latest (s): the next frame's nominal time,
+        plus latency and one physics step of rounding when SimRobot delivers it."""
+        if isinstance(self._clock, FrameClock):
+            return (self._clock.seq + 1) * self._frame_dt - 1e-9
+        return (self._seq + 1) * self._frame_dt + self._latency + self.world.model.opt.timestep
+
+    def _observe(self, position: np.ndarray, velocity: np.ndarray) -> dict:
+        odom = self.world.robot.odometry()
+        if self.obs_mode == "image":
+            return image_observation(self._image, odom)
+        if self.obs_mode == "pipeline":
+            return pipeline_observation(self._output, self._reid_state, self.world.time, odom)
+        return state_observation(position, velocity, self._visible, self._noise, self._noise_rng, odom)
