@@ -39,11 +39,33 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=20.0, help="sim seconds of each episode")
 
 
+def _add_tune(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("tune", help="tune controller (or any pipeline) parameters with a persistent Optuna study")
+    p.add_argument("--study", required=True, help="study name; its files go to STORAGE/NAME/ (a rerun resumes it)")
+    p.add_argument("--scenarios", required=True, help="comma-separated scenario names or YAML files")
+    p.add_argument("--trials", type=int, required=True, help="completed trials the study should hold")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes sharing the study (default 1)")
+    p.add_argument("--mode", choices=["state", "full"], default="state",
+                   help="state: PID on noisy ground truth, no rendering (fast); full: the real pipeline (slow)")
+    p.add_argument("--params", metavar="FILE", default=None,
+                   help="parameter-range YAML (default experiments/configs/tune_controller.yaml)")
+    p.add_argument("--config", metavar="FILE", default=None,
+                   help="base pipeline YAML (as for mpf run --config); its values are the defaults")
+    p.add_argument("--seeds", type=int, default=3, help="tuning episodes per scenario, seeds 0..K-1 (default 3)")
+    p.add_argument("--holdout-seeds", type=int, default=3,
+                   help="held-out episodes per scenario, seeds 1000..1000+K-1 (default 3)")
+    p.add_argument("--seconds", type=float, default=None, help="sim seconds per episode (default: the scenario's)")
+    p.add_argument("--storage", default="runs/tune", help="folder of the studies (default runs/tune)")
+    p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
+    p.add_argument("--plot", action="store_true", help="also write the optimisation history as history.png")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mpf", description="Monocular person following testbed")
     sub = parser.add_subparsers(dest="command", required=True)
     _add_run(sub)
     _add_bench(sub)
+    _add_tune(sub)
     return parser
 
 
@@ -58,6 +80,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "bench":
             from sim.bench import bench_command
             return bench_command(args)
+        if args.command == "tune":
+            from sim.tune.report import tune_command
+            return tune_command(args)
     except ConfigError as exc:
         print(f"mpf {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
