@@ -91,7 +91,8 @@ def tune(settings: TuneSettings, plot: bool = False) -> dict:
         files["plot"] = str(folder / "history.png")
     base_cost = default_eval["cost"]
     summary = {"study": settings.study, "mode": settings.mode, "scenarios": list(settings.scenarios),
-               "parameters_file": settings.space.source, "base_config": str(settings.config),
+               "parameters_file": settings.space.source,
+               "base_config": str(settings.config) if settings.config else None,
                "completed_trials": len(completed), "resumed_trials": before,
                "wall_seconds": round(time.perf_counter() - start, 2),
                "best_trial": best.number, "best_tuning_cost": best.value, "best_params": best.params,

@@ -164,6 +164,9 @@ def _take_trial(settings: TuneSettings, storage: JournalStorage) -> optuna.Trial
         for t in trials:
             if t.state is TrialState.RUNNING and not _alive(t.user_attrs.get("process")):
                 study.tell(t.number, state=TrialState.FAIL)
+                if "fixed_params" in t.system_attrs:  # an enqueued trial (the baseline): queue it again
+                    study.enqueue_trial(t.system_attrs["fixed_params"],
+                                        user_attrs={k: v for k, v in t.user_attrs.items() if k != "process"})
         trials = study.get_trials(deepcopy=False)
         if sum(t.state in (TrialState.COMPLETE, TrialState.RUNNING) for t in trials) >= settings.trials:
             return None
