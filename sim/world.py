@@ -69,18 +69,15 @@ class World:
         self.geom_to_person = np.full(self.model.ngeom, -1, np.int64)
         for index, person in enumerate(self.people):
             self.geom_to_person[person.geom_ids()] = index
-        self._person_of_collision_geom = {int(g): i for i, p in enumerate(self.people)
-                                          for g in p.collision_geom_ids()}
-        base = self.model.body(BASE_LINK_BODY).id
-        robot_bodies = {b for b in range(self.model.nbody) if self._root_of(b) == self._root_of(base)}
-        self._robot_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in robot_bodies}
-        self._obstacle_geoms = {g for g in range(self.model.ngeom)
-                                if self.model.geom(g).name.startswith("arena/")
-                                and self.model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE}
+        self._person_of_geom = np.full(self.model.ngeom, -1, np.int64)  # collision geoms only
+        for index, person in enumerate(self.people):
+            self._person_of_geom[person.collision_geom_ids()] = index
+        base_root = self.model.body_rootid[self.model.body(BASE_LINK_BODY).id]
+        self._is_robot = self.model.body_rootid[self.model.geom_bodyid] == base_root
+        self._is_obstacle = np.array([self.model.geom(g).name.startswith("arena/")
+                                      and self.model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE
+                                      for g in range(self.model.ngeom)])
         self.update_people()
-
-    def _root_of(self, body: int) -> int:
-        return int(self.model.body_rootid[body])
 
     @property
     def time(self) -> float:
@@ -100,17 +97,14 @@ class World:
 
     def touching(self) -> tuple[set[int], bool]:
         """(indices of the people touching the robot, whether it touches a wall or furniture)."""
-        people, obstacle = set(), False
-        for c in self.data.contact[: self.data.ncon]:
-            g1, g2 = int(c.geom1), int(c.geom2)
-            if g2 in self._robot_geoms:
-                g1, g2 = g2, g1
-            if g1 not in self._robot_geoms:
-                continue
-            if g2 in self._person_of_collision_geom:
-                people.add(self._person_of_collision_geom[g2])
-            obstacle |= g2 in self._obstacle_geoms
-        return people, obstacle
+        pairs = self.data.contact.geom[: self.data.ncon]
+        if len(pairs) == 0:
+            return set(), False
+        robot_first = self._is_robot[pairs[:, 0]]
+        robot_second = self._is_robot[pairs[:, 1]]
+        other = np.where(robot_first, pairs[:, 1], pairs[:, 0])[robot_first ^ robot_second]
+        people = self._person_of_geom[other]
+        return set(people[people >= 0].tolist()), bool(self._is_obstacle[other].any())
 
     def people_xy(self) -> np.ndarray:
         """(P, 2) world positions of the people (m)."""
