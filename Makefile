@@ -6,7 +6,7 @@ BIN         := $(VENV)/bin
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libosmesa6
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test setup
+.PHONY: demo test regress setup
 setup: $(VENV)/.installed
 
 $(VENV)/.installed: pyproject.toml Makefile
@@ -26,3 +26,6 @@ demo: setup
 
 test: setup
 	$(BIN)/python -m pytest -n 2 -q
+
+regress: setup
+	$(BIN)/mpf regress --suite default --jobs 2 --out runs/regress --quiet

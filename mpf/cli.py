@@ -60,12 +60,28 @@ def _add_tune(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", action="store_true", help="also write the optimisation history as history.png")
 
 
+def _add_regress(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("regress", help="run a scenario suite in parallel and compare it with the "
+                       "committed baseline (exit 1 on any regression)")
+    p.add_argument("--suite", default="default", help="suite name in the suites file (default: default)")
+    p.add_argument("--seeds", type=int, default=None, help="run seeds 0..K-1 of every entry instead of its list")
+    p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2); 1 runs the episodes in this process")
+    p.add_argument("--out", default="runs/regress",
+                   help="folder of report.md, report.json and the episodes' runs (default runs/regress)")
+    p.add_argument("--baseline", default=None, help="thresholds file (default experiments/regression/baseline.yaml)")
+    p.add_argument("--suites-file", default=None, help="suite definitions (default experiments/regression/suites.yaml)")
+    p.add_argument("--update-baseline", action="store_true",
+                   help="rewrite the suite's baseline entries from this run (margins kept), for a reviewed change")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mpf", description="Monocular person following testbed")
     sub = parser.add_subparsers(dest="command", required=True)
     _add_run(sub)
     _add_bench(sub)
     _add_tune(sub)
+    _add_regress(sub)
     return parser
 
 
@@ -80,6 +96,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "bench":
             from sim.bench import bench_command
             return bench_command(args)
+        if args.command == "regress":
+            from sim.regress import regress_command
+            return regress_command(args)
         if args.command == "tune":
             from sim.tune.report import tune_command
             return tune_command(args)

@@ -1,0 +1,86 @@
+"""`mpf regress`: run a suite, compare with the committed baseline, report, exit code."""
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+from mpf.configio import ConfigError
+from sim.regress.baseline import BASELINE_FILE, check_episode, load_baseline, updated, write_baseline
+from sim.regress.report import EpisodeResult, console_table, write_report
+from sim.regress.runner import run_jobs
+from sim.regress.suites import SUITES_FILE, load_suite, suite_jobs
+
+
+@dataclass(frozen=True)
+class RegressResult:
+    """Every episode's result in suite order, and the run's wall time (s)."""
+
+    results: list[EpisodeResult]
+    wall_seconds: float
+
+    @property
+    def passed(self) -> bool:
+        return all(r.passed for r in self.results)
+
+    def failures(self) -> list[str]:
+        return [line for r in self.results for line in r.failures()]
+
+
+def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None = None,
+              baseline_file: str | Path = BASELINE_FILE, suites_file: str | Path = SUITES_FILE,
+              update_baseline: bool = False, progress: bool = True) -> RegressResult:
+    """Run a suite's episodes (``jobs`` = 1: in this process), compare them with the
+    baseline (rewritten first from this run with ``update_baseline``) and write
+    report.md and report.json into ``out``. Bad suite or baseline files raise
+    ConfigError before any episode runs."""
+    for flag, value in (("--jobs", jobs), ("--seeds", seeds)):
+        if value is not None and value < 1:
+            raise ConfigError(flag, "", f"{value} is not allowed; need at least 1")
+    suite = load_suite(suite_name, suites_file)
+    baseline = load_baseline(baseline_file)
+    job_list = suite_jobs(suite, seeds)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    outcomes = {}
+    with tqdm(total=len(job_list), unit="episode", disable=not progress, desc=f"regress {suite_name}") as bar:
+        for outcome in run_jobs(job_list, out, jobs):
+            outcomes[outcome.job] = outcome
+            bar.set_postfix_str(f"{outcome.job.name} {'ok' if outcome.error is None else 'FAILED'}")
+            bar.update()
+    ordered = [outcomes[job] for job in job_list]
+    failed = [o for o in ordered if o.error is not None]
+    if update_baseline and not failed:
+        baseline[suite_name] = updated(baseline.get(suite_name, {}), [(o.job, o.metrics) for o in ordered])
+        write_baseline(baseline, baseline_file)
+    entries = baseline.get(suite_name, {})
+    results = [EpisodeResult(o, [] if o.error else check_episode(o.job, o.metrics, entries.get(o.job.key)))
+               for o in ordered]
+    wall = time.perf_counter() - start
+    write_report(out, suite_name, str(baseline_file), results, wall)
+    return RegressResult(results, wall)
+
+
+def regress_command(args: argparse.Namespace) -> int:
+    """Run ``mpf regress``; 0 when every episode passes, 1 otherwise (ConfigError propagates)."""
+    baseline = args.baseline or str(BASELINE_FILE)
+    run = run_suite(args.suite, args.out, args.jobs, args.seeds, baseline, args.suites_file or str(SUITES_FILE),
+                    args.update_baseline, progress=not args.quiet)
+    print(console_table(run.results))
+    if args.update_baseline:
+        done = not any(r.outcome.error for r in run.results)
+        print(f"{'rewrote' if done else 'did NOT rewrite (an episode failed)'} {baseline} "
+              f"for suite {args.suite}")
+    print(f"wrote {Path(args.out) / 'report.md'}, {Path(args.out) / 'report.json'} "
+          f"({run.wall_seconds:.1f} s wall)")
+    if run.passed:
+        print(f"PASS: all {len(run.results)} episodes of suite {args.suite}")
+        return 0
+    print(f"FAIL: {len(run.failures())} failure(s) in suite {args.suite}:")
+    for line in run.failures():
+        print("  " + line)
+    return 1

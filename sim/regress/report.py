@@ -1,0 +1,93 @@
+"""The regression report: a console table, report.md and report.json."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from mpf.logio import write_json_atomic
+from sim.regress.baseline import Check
+from sim.regress.files import write_text_atomic
+from sim.regress.runner import Outcome
+
+COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "mean_follow_distance_error_m", "collisions",
+           "min_person_distance_m", "wall_seconds")
+SHORT = {"target_correct_ratio": "correct", "wrong_person_seconds": "wrong_s",
+         "mean_follow_distance_error_m": "dist_err_m", "collisions": "collisions",
+         "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s"}
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """An episode's outcome and its checks (empty when it raised)."""
+
+    outcome: Outcome
+    checks: list[Check]
+
+    @property
+    def passed(self) -> bool:
+        return self.outcome.error is None and all(c.passed for c in self.checks)
+
+    def failures(self) -> list[str]:
+        """One line per failure: scenario, variant, seed, then the metric or the error."""
+        job = self.outcome.job
+        head = f"{job.scenario} {job.variant} seed {job.seed}: "
+        if self.outcome.error is not None:
+            return [head + "episode failed: " + self.outcome.error]
+        return [head + c.describe() for c in self.checks if not c.passed]
+
+
+def _cell(result: EpisodeResult, column: str) -> str:
+    if result.outcome.metrics is None:
+        return "-"
+    value = result.outcome.metrics.get(column)
+    failed = any(c.metric == column and not c.passed for c in result.checks)
+    return ("" if value is None else str(value)) + (" !" if failed else "")
+
+
+def table_rows(results: list[EpisodeResult]) -> list[list[str]]:
+    header = ["scenario", "variant", "seed"] + [SHORT[c] for c in COLUMNS] + ["result"]
+    rows = [[r.outcome.job.scenario, r.outcome.job.variant, str(r.outcome.job.seed)]
+            + [_cell(r, c) for c in COLUMNS] + ["PASS" if r.passed else "FAIL"] for r in results]
+    return [header] + rows
+
+
+def console_table(results: list[EpisodeResult]) -> str:
+    """Aligned text table; a failing metric's cell ends in ' !'."""
+    rows = table_rows(results)
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    return "\n".join("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows)
+
+
+def markdown(suite: str, results: list[EpisodeResult], wall: float) -> str:
+    rows = table_rows(results)
+    failures = [line for r in results for line in r.failures()]
+    lines = [f"# Regression report: suite `{suite}`", "",
+             f"{sum(r.passed for r in results)}/{len(results)} episodes pass; wall time {wall:.1f} s.", "",
+             "| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
+    lines += ["| " + " | ".join(row) + " |" for row in rows[1:]]
+    if failures:
+        lines += ["", "## Failures", ""] + [f"- {line}" for line in failures]
+    return "\n".join(lines) + "\n"
+
+
+def as_json(suite: str, baseline: str, results: list[EpisodeResult], wall: float) -> dict:
+    def check(c: Check) -> dict:
+        t = c.threshold
+        return {"metric": c.metric, "value": c.value, "passed": c.passed,
+                "baseline": t.value if t else None, "better": t.better if t else None,
+                "margin": t.margin if t else None, "threshold": t.limit if t else None}
+
+    return {"suite": suite, "baseline_file": baseline, "passed": all(r.passed for r in results),
+            "wall_seconds": round(wall, 3),
+            "failures": [line for r in results for line in r.failures()],
+            "episodes": [{"scenario": r.outcome.job.scenario, "variant": r.outcome.job.variant,
+                          "seed": r.outcome.job.seed, "seconds": r.outcome.job.seconds,
+                          "passed": r.passed, "error": r.outcome.error,
+                          "checks": [check(c) for c in r.checks], "metrics": r.outcome.metrics}
+                         for r in results]}
+
+
+def write_report(out: Path, suite: str, baseline: str, results: list[EpisodeResult], wall: float) -> None:
+    """report.md and report.json in ``out``, each written atomically."""
+    write_text_atomic(out / "report.md", markdown(suite, results, wall))
+    write_json_atomic(out / "report.json", as_json(suite, baseline, results, wall))

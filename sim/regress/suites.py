@@ -1,0 +1,110 @@
+"""Regression suites: which (scenario, variant) episodes run over which seeds.
+
+experiments/regression/suites.yaml::
+
+    suites:
+      NAME:
+        description: one line
+        episodes:
+          - {scenario: default, variant: WIDTH_GRR, seeds: [0, 1], seconds: 24.0}
+          - {scenario: default, variant: oracle, seeds: [0]}   # seconds: the scenario's
+
+``variant`` is ``oracle`` (the ground-truth follower) or a pipeline variant name
+(mpf.variants). A (scenario, variant) pair appears at most once per suite: it is the
+key of the suite's baseline entry.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mpf.configio import ConfigError, load, read_yaml
+
+SUITES_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "suites.yaml"
+ORACLE = "oracle"
+
+
+@dataclass(frozen=True)
+class SuiteEpisode:
+    """One (scenario, variant) of a suite, run once per seed."""
+
+    scenario: str = field(metadata=dict(doc="built-in scenario name or scenario YAML path"))
+    variant: str = field(metadata=dict(doc="'oracle' or a pipeline variant (WIDTH_GRR, GRR_ST_64, ...)"))
+    seeds: tuple[int, ...] = field(metadata=dict(doc="episode seeds", range=(0, None)))
+    seconds: float | None = field(default=None, metadata=dict(
+        doc="sim seconds per episode (null: the scenario's duration)", unit="s", range=(0.0, None)))
+
+    @property
+    def key(self) -> tuple[str, str]:
+        return self.scenario, self.variant
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A named list of episodes."""
+
+    episodes: tuple[SuiteEpisode, ...] = field(metadata=dict(doc="the suite's (scenario, variant) entries"))
+    description: str = field(default="", metadata=dict(doc="what the suite is for"))
+
+
+@dataclass(frozen=True)
+class Job:
+    """One episode to run: a suite entry at one seed."""
+
+    scenario: str
+    variant: str
+    seed: int
+    seconds: float | None
+
+    @property
+    def key(self) -> tuple[str, str]:
+        return self.scenario, self.variant
+
+    @property
+    def name(self) -> str:
+        return f"{Path(self.scenario).stem}_{self.variant}_s{self.seed}"
+
+
+def load_suite(name: str, path: str | Path = SUITES_FILE) -> Suite:
+    """Suite ``name`` of a suites file, validated (scenarios load, variants exist)."""
+    source = str(path)
+    data = read_yaml(path)
+    suites = data.get("suites") if isinstance(data, dict) else None
+    if not isinstance(suites, dict):
+        raise ConfigError(source, "suites", "missing; expected a mapping of suite names to suites")
+    if name not in suites:
+        raise ConfigError(source, "suites", f"no suite {name!r}; suites: {', '.join(map(str, suites))}")
+    suite = load(Suite, suites[name], source, f"suites.{name}")
+    _check_episodes(suite, source, f"suites.{name}.episodes")
+    return suite
+
+
+def _check_episodes(suite: Suite, source: str, path: str) -> None:
+    from mpf.variants import variant_config
+    from sim.scenario import load_scenario
+
+    if not suite.episodes:
+        raise ConfigError(source, path, "is empty; need at least one episode")
+    seen = set()
+    for i, episode in enumerate(suite.episodes):
+        where = f"{path}[{i}]"
+        if episode.key in seen:
+            raise ConfigError(source, where, f"{episode.key} appears twice; one entry per (scenario, variant)")
+        seen.add(episode.key)
+        if not episode.seeds:
+            raise ConfigError(source, f"{where}.seeds", "is empty; need at least one seed")
+        try:
+            scenario = load_scenario(episode.scenario)[0]
+            if episode.variant != ORACLE:
+                variant_config(episode.variant)
+        except ConfigError as exc:
+            raise ConfigError(source, where, str(exc)) from None
+        if episode.seconds is not None and episode.seconds <= scenario.follow.start_after:
+            raise ConfigError(source, f"{where}.seconds", f"{episode.seconds} is not allowed; the scenario "
+                              f"holds the robot for its first {scenario.follow.start_after} s")
+
+
+def suite_jobs(suite: Suite, seeds: int | None = None) -> list[Job]:
+    """The suite's episodes x seeds; ``seeds`` = K replaces every list by 0..K-1."""
+    return [Job(e.scenario, e.variant, seed, e.seconds) for e in suite.episodes
+            for seed in (range(seeds) if seeds is not None else e.seeds)]
