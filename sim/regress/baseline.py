@@ -27,7 +27,7 @@ from typing import Literal
 import yaml
 
 from mpf.configio import ConfigError, load, read_yaml
-from sim.regress.files import write_text_atomic
+from mpf.logio import write_text_atomic
 from sim.regress.suites import ORACLE, Job
 
 BASELINE_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "baseline.yaml"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from mpf.logio import write_json_atomic
 from sim.regress.baseline import Check
-from sim.regress.files import write_text_atomic
+from mpf.logio import write_text_atomic
 from sim.regress.runner import Outcome
 
 COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "mean_follow_distance_error_m", "collisions",
