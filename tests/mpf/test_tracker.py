@@ -117,6 +117,20 @@ def test_walking_person_velocity_converges():
     assert tracks[0].confirmed and tracks[0].hits > 100
 
 
+def test_constant_velocity_person_is_tracked_within_10_cm_after_2_s_of_noisy_boxes():
+    rng = np.random.default_rng(7)
+    tracker = WidthTracker()
+    start, vel = np.array([3.0, 0.6]), np.array([0.5, -0.2])
+    errors = []
+    for i in range(45):  # 3 s at 15 Hz, box edges jittered by 2 px
+        t = i / 15
+        pos = start + vel * t
+        tracks = tracker.update([noisy(person(pos, Pose2D(0, 0, 0)), rng, 2.0)], CAM, odom(stamp=t), t)
+        if t >= 2.0:
+            errors.append(np.linalg.norm(tracks[0].position - pos))
+    assert np.mean(errors) < 0.1, np.mean(errors)
+
+
 def test_track_stays_fixed_in_odom_while_robot_turns_and_drives():
     tracker = WidthTracker()
     target = np.array([4.0, 1.0])
