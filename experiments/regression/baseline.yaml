@@ -23,21 +23,21 @@ suites:
   - scenario: default
     variant: WIDTH_GRR
     metrics:
-      target_correct_ratio: {value: 0.9757, better: higher, margin: 0.1}
+      target_correct_ratio: {value: 0.9848, better: higher, margin: 0.1}
       wrong_person_seconds: {value: 0.0, better: lower, margin: 1.0}
-      mean_follow_distance_error_m: {value: 0.1805, better: lower, margin: 0.15}
-      collisions: {value: 0.0, better: lower, margin: 0.0}
+      mean_follow_distance_error_m: {value: 0.1971, better: lower, margin: 0.15}
+      collisions: {value: 0, better: lower, margin: 0.0}
   - scenario: close_range
     variant: WIDTH_GRR
     metrics:
       target_correct_ratio: {value: 0.9852, better: higher, margin: 0.1}
       wrong_person_seconds: {value: 0.0, better: lower, margin: 1.0}
-      mean_follow_distance_error_m: {value: 1.0173, better: lower, margin: 0.15}
-      collisions: {value: 0.0, better: lower, margin: 0.0}
+      mean_follow_distance_error_m: {value: 1.0161, better: lower, margin: 0.15}
+      collisions: {value: 0, better: lower, margin: 0.0}
   - scenario: default
     variant: oracle
     metrics:
-      collisions: {value: 0.0, better: lower, margin: 0.0}
+      collisions: {value: 0, better: lower, margin: 0.0}
       min_person_distance_m: {value: 0.8433, better: higher, margin: 0.15}
       mean_follow_distance_error_m: {value: 0.0899, better: lower, margin: 0.15}
   smoke:

@@ -32,6 +32,10 @@ class AssociationConfig:
     gate_distance: float = field(default=1.0, metadata=dict(
         doc="metric gate: m (width tracker) or px (height tracker)", unit="m or px",
         range=(0.0, None)))
+    gate_floor: float | None = field(default=None, metadata=dict(
+        doc="the chi2 gate also admits pairs whose root cost is within this (a track "
+            "that stood still has a tight gate a walking-off person can outrun); null = off",
+        unit="m or px", range=(0.0, None)))
 
 
 @dataclass(frozen=True)
@@ -57,6 +61,8 @@ def admits(innovation: Innovation, cfg: AssociationConfig) -> bool:
         return False
     if cfg.gate == "distance":
         return innovation.cost() <= cfg.gate_distance ** 2
+    if cfg.gate_floor is not None and innovation.cost() <= cfg.gate_floor ** 2:
+        return True
     dof = len(innovation.residual)
     return innovation.mahalanobis2() <= chi2.ppf(cfg.gate_probability, dof)
 

@@ -212,3 +212,12 @@ def test_keypoint_projection_and_floor_back_projection_agree():
     assert row[1] < row[3]  # the neck is above the ankle in the image
     k = CAM.intrinsics
     assert ground_point(np.array([k.cx, k.cy - 10.0]), CAM, pose) is None  # above the horizon
+
+
+def test_gate_floor_admits_near_pairs_the_chi2_gate_rejects():
+    from mpf.tracker.association import AssociationConfig, Innovation, admits
+    tight = Innovation(np.array([0.3, 0.0]), np.eye(2) * 1e-4)  # 30 sigma away, 0.3 m
+    assert not admits(tight, AssociationConfig())
+    assert admits(tight, AssociationConfig(gate_floor=0.5))
+    far = Innovation(np.array([0.8, 0.0]), np.eye(2) * 1e-4)
+    assert not admits(far, AssociationConfig(gate_floor=0.5))
