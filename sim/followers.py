@@ -10,7 +10,6 @@ import numpy as np
 
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput
-from mpf.tracker.geometry import odom_to_base, rotation2d
 from mpf.types import Command, Frame
 from sim.backend import SimRobot
 from sim.detector import OracleDetector
@@ -30,11 +29,7 @@ class OracleFollower:
         if hold:
             self.controller.reset()
             return Command.zero(), None
-        robot, _, _ = world.robot.ground_truth()
-        target = world.people[world.target_index]
-        pose = target.pose()
-        position = odom_to_base(np.array([pose.x, pose.y]), robot)[0]
-        velocity = rotation2d(robot.yaw).T @ np.asarray(target.velocity())
+        position, velocity = world.target_in_base()
         return self.controller.step(world.time, TargetInBase(world.time, position, velocity)), None
 
 

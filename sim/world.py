@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 
 from mpf.camera import CameraModel
+from mpf.tracker.geometry import odom_to_base, rotation2d
 from sim.arenas import ArenaLayout, build_arena
 from sim.base_controller import DingoBase
 from sim.camera import CAMERA_NAME, add_camera
@@ -105,6 +106,14 @@ class World:
         other = np.where(robot_first, pairs[:, 1], pairs[:, 0])[robot_first ^ robot_second]
         people = self._person_of_geom[other]
         return set(people[people >= 0].tolist()), bool(self._is_obstacle[other].any())
+
+    def target_in_base(self) -> tuple[np.ndarray, np.ndarray]:
+        """The target's true (2,) position (m) and (2,) velocity (m/s) in base_link now."""
+        robot, _, _ = self.robot.ground_truth()
+        target = self.people[self.target_index]
+        pose = target.pose()
+        position = odom_to_base(np.array([pose.x, pose.y]), robot)[0]
+        return position, rotation2d(robot.yaw).T @ np.asarray(target.velocity())
 
     def people_xy(self) -> np.ndarray:
         """(P, 2) world positions of the people (m)."""

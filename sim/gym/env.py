@@ -27,7 +27,7 @@ from sim.camera import Renderer
 from sim.followers import PipelineFollower
 from sim.gym.clock import FrameClock
 from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, in_view, observation_space,
-                                  pipeline_observation, state_observation, true_target)
+                                  pipeline_observation, state_observation)
 from sim.gym.reward import RewardConfig, StepOutcome, distance_error, reward_terms
 from sim.scenario import builtin_names, load_scenario, resolve_scenario
 from sim.world import World
@@ -118,7 +118,7 @@ class PersonFollowingEnv(gym.Env):
         self._visible = False
         if not self._next_frame():
             raise error.Error(f"no camera frame was delivered within {self._duration} s")
-        position, velocity = true_target(world)
+        position, velocity = world.target_in_base()
         self._error = distance_error(position, world.scenario.follow.distance)
         info = {"time": world.time, "episode_seed": episode_seed, "target_in_view": self._visible}
         return self._observe(position, velocity), info
@@ -134,7 +134,7 @@ class PersonFollowingEnv(gym.Env):
         start = world.time
         arrived = self._next_frame()
         dt = world.time - start
-        position, velocity = true_target(world)
+        position, velocity = world.target_in_base()
         self._lost_seconds = 0.0 if self._visible else self._lost_seconds + dt
         outcome = StepOutcome(dt, position, self._error, *self._touched, self._visible)
         terms = reward_terms(self._reward, follow.distance, outcome)
@@ -196,7 +196,7 @@ class PersonFollowingEnv(gym.Env):
         if isinstance(self._clock, FrameClock):
             if not self._clock.next_frame():
                 return False
-            self._visible = in_view(world.camera, true_target(world)[0])
+            self._visible = in_view(world.camera, world.target_in_base()[0])
             return True
         frame = self._clock.next_frame()
         if frame is None:

@@ -22,9 +22,7 @@ from gymnasium import spaces
 from mpf.camera import CameraModel
 from mpf.pipeline import PipelineOutput, target_in_base
 from mpf.reid.state_machine import ReidState
-from mpf.tracker.geometry import odom_to_base, rotation2d
 from mpf.types import Odometry
-from sim.world import World
 
 OBS_MODES = ("image", "pipeline", "state")
 ODOMETRY_FIELDS = ("x", "y", "yaw", "v", "w")
@@ -72,15 +70,6 @@ def odometry_vector(odom: Odometry) -> np.ndarray:
     """(5,) float32 [x m, y m, yaw rad, v m/s, w rad/s]."""
     p = odom.pose
     return np.array([p.x, p.y, p.yaw, odom.v, odom.w], np.float32)
-
-
-def true_target(world: World) -> tuple[np.ndarray, np.ndarray]:
-    """The target's true (2,) position (m) and (2,) velocity (m/s) in base_link now."""
-    robot, _, _ = world.robot.ground_truth()
-    target = world.people[world.target_index]
-    pose = target.pose()
-    position = odom_to_base(np.array([pose.x, pose.y]), robot)[0]
-    return position, rotation2d(robot.yaw).T @ target.velocity()
 
 
 def in_view(camera: CameraModel, position: np.ndarray) -> bool:
