@@ -3,6 +3,7 @@ the robot-side commands work on a machine without the simulator's dependencies."
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 
 from mpf.configio import ConfigError
@@ -75,6 +76,16 @@ def _add_regress(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+COMMAND_MODULES = ()
+"""Modules of the further subcommands, ``mpf/commands/NAME.py`` each: ``HELP`` (str),
+``add_arguments(parser)`` and ``run(args) -> int``; their top level imports only the
+standard library and mpf.configio, so building the parser stays cheap."""
+
+
+def _command_module(name: str):
+    return importlib.import_module(f"mpf.commands.{name}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mpf", description="Monocular person following testbed")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -82,6 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_tune(sub)
     _add_regress(sub)
+    for name in COMMAND_MODULES:
+        module = _command_module(name)
+        module.add_arguments(sub.add_parser(name, help=module.HELP))
     return parser
 
 
@@ -102,6 +116,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "tune":
             from sim.tune.report import tune_command
             return tune_command(args)
+        if args.command in COMMAND_MODULES:
+            return _command_module(args.command).run(args)
     except ConfigError as exc:
         print(f"mpf {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
