@@ -2,11 +2,12 @@
 observation for one episode, with the return and its reward terms printed.
 
     .venv/bin/python experiments/gym_follow.py [--scenario default] [--seed 0] [--noise 0.1]
-    .venv/bin/python experiments/gym_follow.py --bench   # env steps/s per obs_mode, one core
+    .venv/bin/python experiments/gym_follow.py --bench   # env steps/s per obs_mode and physics
 """
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import time
 
@@ -17,8 +18,9 @@ import sim.gym
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from sim.gym.observations import StateNoise
 
-BENCH_SECONDS = {"state": 30.0, "image": 6.0, "pipeline": 6.0}
-"""Sim seconds stepped per obs_mode in the benchmark."""
+BENCH_RUNS = (("state", "kinematic", 60.0), ("state", "mujoco", 10.0), ("image", "mujoco", 6.0),
+              ("pipeline", "mujoco", 6.0))
+"""(obs_mode, physics, sim seconds stepped) of the benchmark."""
 
 
 def follow_episode(scenario: str, seed: int, noise: StateNoise) -> tuple[float, dict[str, float], dict]:
@@ -41,27 +43,55 @@ def follow_episode(scenario: str, seed: int, noise: StateNoise) -> tuple[float, 
             return total, terms, info
 
 
+def recorded_follow(scenario: str, steps: int) -> list[np.ndarray]:
+    """The PID follower's actions over ``steps`` steps of a kinematic state episode
+    (seed 0), recorded before timing so that replaying them costs the env alone."""
+    env = gym.make(sim.gym.ENV_ID, scenario=scenario, obs_mode="state", physics="kinematic",
+                   lost_limit=math.inf)
+    obs, info = env.reset(seed=0)
+    controller = FollowController(FollowConfig(distance=env.unwrapped.world.scenario.follow.distance))
+    actions = []
+    while len(actions) < steps:
+        target = None
+        if obs["has_target"]:
+            target = TargetInBase(info["time"], obs["target"][:2].astype(float), obs["target"][2:].astype(float))
+        command = controller.step(info["time"], target)
+        actions.append(np.array([command.v, command.w], np.float32))
+        obs, _, terminated, truncated, info = env.step(actions[-1])
+        if terminated or truncated:
+            obs, info = env.reset(seed=0)
+    env.close()
+    return actions
+
+
 def bench(scenario: str) -> None:
-    """Steps per second of each obs_mode with zero actions after one reset."""
+    """Env steps per second (wall and CPU time) of each (obs_mode, physics), one core."""
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     import torch
     torch.set_num_threads(1)
-    print(f"scenario {scenario}, one core, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
-    for mode, seconds in BENCH_SECONDS.items():
-        env = gym.make(sim.gym.ENV_ID, scenario=scenario, obs_mode=mode, duration=seconds + 0.5)
+    print(f"scenario {scenario}, one core, replaying a PID-following drive; real time = sim s / s")
+    actions = recorded_follow(scenario, int(max(r[2] for r in BENCH_RUNS) * 15) + 30)
+    for mode, physics, seconds in BENCH_RUNS:
+        env = gym.make(sim.gym.ENV_ID, scenario=scenario, obs_mode=mode, physics=physics,
+                       duration=seconds + 0.5, lost_limit=math.inf)
         start = time.perf_counter()
         env.reset(seed=0)
         reset = time.perf_counter() - start
-        steps, start = 0, time.perf_counter()
-        while True:
+        steps, sim_seconds, t0 = 0, 0.0, 0.0
+        wall, cpu = time.perf_counter(), time.process_time()
+        while sim_seconds < seconds:
+            *_, terminated, truncated, info = env.step(actions[steps % len(actions)])
             steps += 1
-            *_, terminated, truncated, info = env.step(np.zeros(2, np.float32))
-            if terminated or truncated or info["time"] >= seconds:
-                break
-        wall = time.perf_counter() - start
+            if terminated or truncated:  # a collision: go on from a new episode
+                sim_seconds += info["time"] - t0
+                _, info = env.reset(seed=steps)
+                t0 = info["time"]
+            elif info["time"] - t0 + sim_seconds >= seconds:
+                sim_seconds += info["time"] - t0
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         env.close()
-        print(f"  {mode:<8} {steps / wall:8.1f} steps/s  {info['time'] / wall:7.1f}x real time  "
-              f"(reset {reset:.2f} s, {steps} steps)")
+        print(f"  {mode:<8} {physics:<9} {steps / wall:8.0f} steps/s {sim_seconds / wall:7.1f}x real time (wall)"
+              f"  {steps / cpu:8.0f} steps/s {sim_seconds / cpu:7.1f}x (CPU)  reset {reset:.2f} s, {steps} steps")
 
 
 def main() -> None:
@@ -70,7 +100,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--noise", type=float, default=0.0, help="target position noise std (m)")
     parser.add_argument("--dropout", type=float, default=0.0, help="probability of a missing observation")
-    parser.add_argument("--bench", action="store_true", help="print env steps/s per obs_mode instead")
+    parser.add_argument("--bench", action="store_true", help="print env steps/s per obs_mode and physics instead")
     args = parser.parse_args()
     if args.bench:
         bench(args.scenario)

@@ -39,11 +39,47 @@ def simulated_geometry(model: mujoco.MjModel) -> DiffDriveGeometry:
     return DiffDriveGeometry(radius, float(abs(left[1] - right[1])))
 
 
+class VelocityRamp:
+    """The MuJoCo-free part of the base controller: command intake, timeout, limits, ramps.
+
+    ``cfg`` is a resolved RobotConfig; times are sim seconds.
+    """
+
+    def __init__(self, cfg: RobotConfig, t: float):
+        self._cfg = cfg
+        self._command, self._command_time = Command.zero(), -math.inf
+        self.applied = Command.zero()
+        """The clamped, ramped command of the latest cycle."""
+        self._last_step = t
+        self.rejected = 0
+        """How many non-finite commands were replaced by zero."""
+
+    def command(self, cmd: Command, t: float) -> None:
+        """Take a velocity command arriving at ``t``; non-finite ones count as zero."""
+        if not (math.isfinite(cmd.v) and math.isfinite(cmd.w)):
+            self.rejected += 1
+            cmd = Command.zero()
+        self._command, self._command_time = cmd, t
+
+    def step(self, t: float) -> Command:
+        """One controller cycle at ``t``: the new applied command."""
+        dt = t - self._last_step
+        if dt < 0:
+            raise ValueError(f"control_step time went back from {self._last_step} to {t}")
+        self._last_step = t
+        fresh = t - self._command_time <= self._cfg.cmd_timeout
+        target = self._command if fresh else Command.zero()
+        lim = self._cfg.limits
+        self.applied = Command(ramp(target.v, self.applied.v, lim.max_v, lim.max_acc_v, dt),
+                               ramp(target.w, self.applied.w, lim.max_w, lim.max_acc_w, dt))
+        return self.applied
+
+
 class DingoBase:
     """One Dingo-D in a compiled world; ``cfg`` must be the resolved config it was built from."""
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, cfg: RobotConfig):
-        self._data, self._cfg = data, cfg
+        self._data = data
         root = model.joint(ROOT_JOINT)
         self._qpos, self._qvel = int(root.qposadr[0]), int(root.dofadr[0])
         self._wheel_qpos = np.array([model.joint(LEFT_WHEEL_JOINT).qposadr[0],
@@ -58,41 +94,27 @@ class DingoBase:
         self._nominal = DiffDriveGeometry(true.radius * (1 + error.wheel_radius_error),
                                           true.separation * (1 + error.wheel_separation_error))
         self._odometry = WheelOdometry(self._nominal, *self._wheel_angles(), stamp=data.time)
-        self._command, self._command_time = Command.zero(), -math.inf
-        self._applied = Command.zero()
-        self._last_step = data.time
-        self._rejected = 0
+        self._ramp = VelocityRamp(cfg, data.time)
 
     def command(self, cmd: Command, t: float) -> None:
         """Take a velocity command arriving at sim time ``t`` (s); non-finite ones count as zero."""
-        if not (math.isfinite(cmd.v) and math.isfinite(cmd.w)):
-            self._rejected += 1
-            cmd = Command.zero()
-        self._command, self._command_time = cmd, t
+        self._ramp.command(cmd, t)
 
     def control_step(self, t: float) -> None:
         """Run one controller cycle at sim time ``t`` (s): odometry, limits, wheel servo targets."""
-        dt = t - self._last_step
-        if dt < 0:
-            raise ValueError(f"control_step time went back from {self._last_step} to {t}")
-        self._last_step = t
+        applied = self._ramp.step(t)
         self._odometry.update(*self._wheel_angles(), stamp=t)
-        fresh = t - self._command_time <= self._cfg.cmd_timeout
-        target = self._command if fresh else Command.zero()
-        lim = self._cfg.limits
-        self._applied = Command(ramp(target.v, self._applied.v, lim.max_v, lim.max_acc_v, dt),
-                                ramp(target.w, self._applied.w, lim.max_w, lim.max_acc_w, dt))
-        self._data.ctrl[self._actuators] = self._nominal.wheel_speeds(self._applied.v, self._applied.w)
+        self._data.ctrl[self._actuators] = self._nominal.wheel_speeds(applied.v, applied.w)
 
     @property
     def applied_command(self) -> Command:
         """The clamped, ramped command the wheels are now servoing to."""
-        return self._applied
+        return self._ramp.applied
 
     @property
     def rejected_commands(self) -> int:
         """How many non-finite commands were replaced by zero."""
-        return self._rejected
+        return self._ramp.rejected
 
     def odometry(self) -> Odometry:
         """Wheel odometry of the latest control step (odom frame = start pose), stamped then."""

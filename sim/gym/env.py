@@ -3,10 +3,11 @@
 One step is one camera frame: the action (a base command) is sent when a frame is
 observed and holds until the next one. ``image`` and ``pipeline`` modes run SimRobot
 (rendering, effects, latency: a step ends when the next frame is delivered);
-``state`` mode steps the same world without any rendering (FrameClock: a step ends at
-the next frame time). The target counts as in view when its delivered frame shows any
-of it (image, pipeline) or when its axis projects inside the image width (state, no
-occlusion). Reward terms: sim.gym.reward.
+``state`` mode steps a world without any rendering (FrameClock: a step ends at the
+next frame time): by default the kinematic world (sim.kinematic, no MuJoCo stepping),
+or with ``physics="mujoco"`` the MuJoCo world. The target counts as in view when its
+delivered frame shows any of it (image, pipeline) or by 2-D geometry (state: field of
+view, range and occlusion, sim.kinematic.visibility). Reward terms: sim.gym.reward.
 """
 from __future__ import annotations
 
@@ -26,14 +27,17 @@ from sim.backend import SimRobot
 from sim.camera import Renderer
 from sim.followers import PipelineFollower
 from sim.gym.clock import FrameClock
-from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, in_view, observation_space,
+from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, observation_space,
                                   pipeline_observation, state_observation)
 from sim.gym.reward import RewardConfig, StepOutcome, distance_error, reward_terms
+from sim.kinematic import KinematicWorld
+from sim.kinematic.visibility import TargetVisibility
 from sim.scenario import builtin_names, load_scenario, resolve_scenario
 from sim.world import World
 
 LOST_LIMIT = 5.0
 """Default time (s) the target may stay out of view before the episode terminates."""
+PHYSICS = ("kinematic", "mujoco")
 
 
 class PersonFollowingEnv(gym.Env):
@@ -50,6 +54,9 @@ class PersonFollowingEnv(gym.Env):
     noise : perception noise of the ``state`` observation.
     reward : weights of the reward terms.
     pipeline : variant name (mpf.variants) or PipelineConfig run in ``pipeline`` mode.
+    physics : "kinematic" (state mode only; sim.kinematic, no MuJoCo stepping, no
+        rendering) or "mujoco". Default: kinematic for ``state`` without a render_mode,
+        mujoco otherwise.
 
     terminated: the robot touched a person, or the target was lost longer than
     ``lost_limit``; truncated: less than one frame interval of ``duration`` remains.
@@ -60,12 +67,21 @@ class PersonFollowingEnv(gym.Env):
     def __init__(self, scenario: str = "default", obs_mode: str = "state", render_mode: str | None = None,
                  normalized_actions: bool = False, lost_limit: float = LOST_LIMIT,
                  duration: float | None = None, noise: StateNoise | None = None,
-                 reward: RewardConfig | None = None, pipeline: str | PipelineConfig = "WIDTH_GRR"):
+                 reward: RewardConfig | None = None, pipeline: str | PipelineConfig = "WIDTH_GRR",
+                 physics: str | None = None):
         if obs_mode not in OBS_MODES:
             raise error.UnsupportedMode(f"obs_mode {obs_mode!r} is not allowed; allowed: {', '.join(OBS_MODES)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise error.UnsupportedMode(f"render_mode {render_mode!r} is not allowed; allowed: None, "
                                         + ", ".join(self.metadata["render_modes"]))
+        if physics is None:
+            physics = "kinematic" if obs_mode == "state" and render_mode is None else "mujoco"
+        if physics not in PHYSICS:
+            raise error.Error(f"physics {physics!r} is not allowed; allowed: {', '.join(PHYSICS)}")
+        if physics == "kinematic" and (obs_mode != "state" or render_mode is not None):
+            raise error.Error(f"physics 'kinematic' renders nothing: it needs obs_mode 'state' and no "
+                              f"render_mode (got {obs_mode!r}, {render_mode!r}); use physics 'mujoco'")
+        self.physics = physics
         if scenario not in builtin_names() and not Path(scenario).is_file():
             raise error.Error(f"scenario {scenario!r} is not allowed; allowed: {', '.join(builtin_names())}, "
                               "or the path of a scenario YAML file")
@@ -91,7 +107,7 @@ class PersonFollowingEnv(gym.Env):
         bound = np.ones(2, np.float32) if normalized_actions else self._limits.astype(np.float32)
         self.action_space = spaces.Box(-bound, bound, dtype=np.float32)
         self.observation_space = observation_space(obs_mode, cam.resolution)
-        self.world: World | None = None
+        self.world: World | KinematicWorld | None = None
         self._clock: SimRobot | FrameClock | None = None
         self._renderer: Renderer | None = None
 
@@ -103,11 +119,14 @@ class PersonFollowingEnv(gym.Env):
         super().reset(seed=seed)
         episode_seed = seed if seed is not None else int(self.np_random.integers(2 ** 31 - 1))
         self._close_episode()
-        world = World(resolve_scenario(self._scenario, episode_seed), self._source, episode_seed)
+        scenario = resolve_scenario(self._scenario, episode_seed)
+        world_class = KinematicWorld if self.physics == "kinematic" else World
+        world = world_class(scenario, self._source, episode_seed)
         self.world = world
         if self.obs_mode == "state":
             self._clock = FrameClock(world, self._duration, self._on_tick)
             self._noise_rng = np.random.default_rng([episode_seed, 0x57A7E])
+            self._visibility = TargetVisibility(scenario, world.layout, world.camera, world.target_index)
         else:
             self._clock = SimRobot(world, episode_seed, self._duration, self._on_tick)
         self._follower = (PipelineFollower(self._clock, self._pipeline, episode_seed)
@@ -196,7 +215,7 @@ class PersonFollowingEnv(gym.Env):
         if isinstance(self._clock, FrameClock):
             if not self._clock.next_frame():
                 return False
-            self._visible = in_view(world.camera, world.target_in_base()[0])
+            self._visible = self._visibility.in_view(world.robot.ground_truth()[0], world.people_xy())
             return True
         frame = self._clock.next_frame()
         if frame is None:

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from gymnasium import spaces
 
-from mpf.camera import CameraModel
 from mpf.pipeline import PipelineOutput, target_in_base
 from mpf.reid.state_machine import ReidState
 from mpf.types import Odometry
@@ -70,13 +69,6 @@ def odometry_vector(odom: Odometry) -> np.ndarray:
     """(5,) float32 [x m, y m, yaw rad, v m/s, w rad/s]."""
     p = odom.pose
     return np.array([p.x, p.y, p.yaw, odom.v, odom.w], np.float32)
-
-
-def in_view(camera: CameraModel, position: np.ndarray) -> bool:
-    """Whether a person's axis at (2,) base_link ``position`` (m) is in front of the
-    camera and inside the image width, at the camera's height (occlusion ignored)."""
-    uv, depth = camera.project(np.array([[position[0], position[1], camera.mount.z]]))
-    return bool(depth[0] > 0.0 and 0.0 <= uv[0, 0] <= camera.intrinsics.width)
 
 
 def image_observation(image: np.ndarray, odom: Odometry) -> dict:

@@ -57,7 +57,7 @@ class StepOutcome:
 
 def distance_error(target: np.ndarray, follow_distance: float) -> float:
     """|horizontal distance - follow_distance| (m) for a (2,) base_link position."""
-    return abs(float(np.hypot(target[0], target[1])) - follow_distance)
+    return abs(math.hypot(target[0], target[1]) - follow_distance)
 
 
 def reward_terms(cfg: RewardConfig, follow_distance: float, s: StepOutcome) -> dict[str, float]:

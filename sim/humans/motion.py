@@ -16,8 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mpf.types import Pose2D
-from sim.humans.config import (ApproachRobot, PersonConfig, SpeedEvent, Step, Turn,
-                               Wait, WalkTo)
+from sim.humans.config import ApproachRobot, PersonConfig, SpeedEvent, Turn, WalkTo
 
 YAW_RATE = 2.0    # rad/s
 ACCEL = 1.5       # m/s^2, both speeding up and braking
@@ -47,27 +46,47 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def _is_walk(step: Step | None) -> bool:
-    return isinstance(step, (WalkTo, ApproachRobot))
+_WALK_TO, _APPROACH, _TURN, _WAIT = range(4)
+"""Step kinds (walks first: kind <= _APPROACH walks)."""
 
 
 class MotionModel:
-    """Deterministic integrator of a resolved ``PersonConfig``'s path and speed events."""
+    """Deterministic integrator of a resolved ``PersonConfig``'s path and speed events.
+
+    Scalar floats and per-step tables (no numpy, no isinstance in the sub-step loop:
+    it runs at every control tick of every person, and the kinematic world needs it
+    fast).
+    """
 
     def __init__(self, cfg: PersonConfig):
-        self._path = cfg.path
+        path = cfg.path
+        self._n = len(path)
         self._loop = cfg.loop
+        self._kind = [_WALK_TO if isinstance(s, WalkTo) else _APPROACH if isinstance(s, ApproachRobot)
+                      else _TURN if isinstance(s, Turn) else _WAIT for s in path]
+        # WalkTo: goal (x, y); ApproachRobot: stopping distance; Turn: heading; Wait: seconds
+        self._param = [tuple(map(float, s.to)) if k == _WALK_TO else float(s.approach_robot) if k == _APPROACH
+                       else float(s.turn) if k == _TURN else float(s.wait) for s, k in zip(path, self._kind)]
+        self._cruise = [float(s.speed) if k <= _APPROACH else 0.0 for s, k in zip(path, self._kind)]
+        # brake to stop at the goal: approaching the robot, or no walk follows
+        self._brake = []
+        for i, k in enumerate(self._kind):
+            following = i + 1 if i + 1 < self._n else (0 if self._loop else None)
+            self._brake.append(k == _APPROACH or following is None or self._kind[following] > _APPROACH)
         self._scale = float(cfg.speed_scale)
         self._speed_events = sorted(
             ((float(e.at), float(e.speed_scale)) for e in cfg.events
              if isinstance(e, SpeedEvent)), key=lambda e: e[0])
-        self._pos = np.array([float(cfg.start.x), float(cfg.start.y)])
+        self._next_event = 0
+        self._factor = self._scale
+        self._x, self._y = float(cfg.start.x), float(cfg.start.y)
         self._yaw = _wrap(float(cfg.start.yaw))
         self._speed = 0.0
-        self._vel = np.zeros(2)
+        self._vx = self._vy = 0.0
         self._t = 0.0
-        self._index = 0 if cfg.path else None
+        self._index = 0 if path else None
         self._waited = 0.0
+        self._state = self._make_state()
 
     @property
     def step_index(self) -> int | None:
@@ -76,89 +95,85 @@ class MotionModel:
 
     @property
     def state(self) -> MotionState:
-        return MotionState(float(self._pos[0]), float(self._pos[1]), self._yaw,
-                           float(np.linalg.norm(self._vel)), float(self._vel[0]),
-                           float(self._vel[1]))
+        return self._state
+
+    def _make_state(self) -> MotionState:
+        return MotionState(self._x, self._y, self._yaw, math.hypot(self._vx, self._vy), self._vx, self._vy)
 
     def advance(self, t: float, robot_xy) -> MotionState:
         """Integrate up to episode time ``t`` (s, non-decreasing) with the robot at
         ``robot_xy`` ((2,) m, world) and return the new state."""
         if t < self._t - 1e-9:
             raise ValueError(f"time went backwards: {t} < {self._t}")
-        robot = np.asarray(robot_xy, dtype=float)
         n = max(0, math.ceil((t - self._t) / MAX_DT - 1e-9))
-        for _ in range(n):
-            h = min(MAX_DT, t - self._t)
-            self._substep(h, robot)
-            self._t += h
+        if n:
+            rx, ry = float(robot_xy[0]), float(robot_xy[1])
+            for _ in range(n):
+                h = min(MAX_DT, t - self._t)
+                if self._index is not None or self._speed or self._vx or self._vy:  # else: at rest for good
+                    self._substep(h, rx, ry)
+                self._t += h
+            self._state = self._make_state()
         self._t = max(self._t, t)
-        return self.state
+        return self._state
 
-    def _factor(self) -> float:
-        factor = self._scale
-        for at, scale in self._speed_events:
-            if at <= self._t:
-                factor = self._scale * scale
-        return factor
-
-    def _next_step(self) -> Step | None:
-        following = self._index + 1
-        if following >= len(self._path):
-            if not self._loop:
-                return None
-            following = 0
-        return self._path[following]
-
-    def _finish_step(self) -> None:
-        self._index += 1
-        if self._index >= len(self._path):
-            self._index = 0 if self._loop else None
-        self._waited = 0.0
-
-    def _substep(self, h: float, robot: np.ndarray) -> None:
-        for _ in range(len(self._path) + 1):  # instantaneous steps finish in place
-            if self._index is None or not self._step_done(self._path[self._index], robot):
+    def _substep(self, h: float, rx: float, ry: float) -> None:
+        for _ in range(self._n + 1):  # instantaneous steps finish in place
+            if self._index is None or not self._step_done(self._index, rx, ry):
                 break
-            self._finish_step()
-        step = None if self._index is None else self._path[self._index]
-        if _is_walk(step):
-            self._walk(step, h, robot)
+            self._index += 1
+            if self._index >= self._n:
+                self._index = 0 if self._loop else None
+            self._waited = 0.0
+        index = self._index
+        kind = _WAIT if index is None else self._kind[index]
+        if kind <= _APPROACH:
+            self._walk(index, kind, h, rx, ry)
             return
         self._speed = max(0.0, self._speed - ACCEL * h)  # standing: no goal to move to
-        self._vel = np.zeros(2)
-        if isinstance(step, Turn):
-            self._turn_toward(step.turn, h)
-        elif isinstance(step, Wait):
+        self._vx = self._vy = 0.0
+        if index is None:
+            return
+        if kind == _TURN:
+            self._turn_toward(self._param[index], h)
+        else:
             self._waited += h
 
-    def _step_done(self, step: Step, robot: np.ndarray) -> bool:
-        if isinstance(step, WalkTo):
-            return bool(np.linalg.norm(np.asarray(step.to) - self._pos) <= ARRIVED)
-        if isinstance(step, ApproachRobot):
-            return bool(np.linalg.norm(robot - self._pos) <= step.approach_robot + ARRIVED)
-        if isinstance(step, Turn):
-            return abs(_wrap(step.turn - self._yaw)) <= ALIGNED
-        return self._waited >= float(step.wait) - 1e-9
+    def _step_done(self, index: int, rx: float, ry: float) -> bool:
+        kind, param = self._kind[index], self._param[index]
+        if kind == _WALK_TO:
+            return math.hypot(param[0] - self._x, param[1] - self._y) <= ARRIVED
+        if kind == _APPROACH:
+            return math.hypot(rx - self._x, ry - self._y) <= param + ARRIVED
+        if kind == _TURN:
+            return abs(_wrap(param - self._yaw)) <= ALIGNED
+        return self._waited >= param - 1e-9
 
-    def _walk(self, step: WalkTo | ApproachRobot, h: float, robot: np.ndarray) -> None:
-        goal = np.asarray(step.to, dtype=float) if isinstance(step, WalkTo) else robot
-        offset = goal - self._pos
-        distance = float(np.linalg.norm(offset))
-        remaining = distance if isinstance(step, WalkTo) else distance - step.approach_robot
-        direction = offset / distance if distance > 0 else np.zeros(2)
-        heading = math.atan2(direction[1], direction[0])
+    def _walk(self, index: int, kind: int, h: float, rx: float, ry: float) -> None:
+        events = self._speed_events
+        while self._next_event < len(events) and events[self._next_event][0] <= self._t:
+            self._factor = self._scale * events[self._next_event][1]
+            self._next_event += 1
+        goal_x, goal_y = self._param[index] if kind == _WALK_TO else (rx, ry)
+        dx, dy = goal_x - self._x, goal_y - self._y
+        distance = math.hypot(dx, dy)
+        remaining = distance if kind == _WALK_TO else distance - self._param[index]
+        ux, uy = (dx / distance, dy / distance) if distance > 0 else (0.0, 0.0)
+        heading = math.atan2(uy, ux)
         self._turn_toward(heading, h)
-        target = step.speed * self._factor() * max(0.0, math.cos(_wrap(heading - self._yaw)))
-        if isinstance(step, ApproachRobot) or not _is_walk(self._next_step()):
+        target = self._cruise[index] * self._factor * max(0.0, math.cos(_wrap(heading - self._yaw)))
+        if self._brake[index]:
             target = min(target, math.sqrt(2.0 * ACCEL * max(0.0, remaining)))
-        self._speed = float(np.clip(target, self._speed - ACCEL * h, self._speed + ACCEL * h))
-        travel = min(self._speed * h, max(0.0, remaining))
-        self._pos = self._pos + travel * direction
-        self._vel = (travel / h) * direction
+        speed = min(max(target, self._speed - ACCEL * h), self._speed + ACCEL * h)
+        self._speed = speed
+        travel = min(speed * h, max(0.0, remaining))
+        self._x += travel * ux
+        self._y += travel * uy
+        self._vx, self._vy = (travel / h) * ux, (travel / h) * uy
 
     def _turn_toward(self, heading: float, h: float) -> None:
         error = _wrap(heading - self._yaw)
-        self._yaw = _wrap(self._yaw + float(np.clip(error, -YAW_RATE * h, YAW_RATE * h)))
+        self._yaw = _wrap(self._yaw + min(max(error, -YAW_RATE * h), YAW_RATE * h))
 
 
 def path_points(cfg: PersonConfig) -> np.ndarray:

@@ -13,13 +13,15 @@ shares weighted by each step's duration::
       + smoothness     * (mean |dv/dt| + mean |dw/dt|) of the commands sent
       + collision      * contact onsets with people, walls or furniture
 
-"Lost" is: out of the camera's horizontal view (``state`` mode, geometric, no
-occlusion) or the pipeline's target_lost_seconds (``full`` mode). A trial's value is
-the mean J over its (scenario, seed) episodes.
+"Lost" is: not in view by 2-D geometry (``state`` mode: field of view, range and
+occlusion, sim.kinematic.visibility) or the pipeline's target_lost_seconds (``full``
+mode). A trial's value is the mean J over its (scenario, seed) episodes.
 
 ``state`` mode drives FollowController with the env's noisy ground-truth target
-(PersonFollowingEnv, obs_mode "state": no rendering, no latency); ``full`` mode runs
-the real pipeline through sim.episode.run_episode and reads its groundtruth.csv.
+(PersonFollowingEnv, obs_mode "state": no rendering, no latency) in the kinematic world
+(sim.kinematic, no MuJoCo stepping) or, with physics "mujoco", the MuJoCo world;
+``full`` mode runs the real pipeline through sim.episode.run_episode and reads its
+groundtruth.csv.
 """
 from __future__ import annotations
 
@@ -104,11 +106,13 @@ def cost(parts: dict[str, float], weights: ObjectiveWeights) -> float:
 
 
 def state_traces(scenario: str, seeds: list[int], config: PipelineConfig, noise: StateNoise,
-                 seconds: float | None) -> list[EpisodeTrace]:
-    """Episodes of FollowController (config.controller) on the noisy ground truth."""
+                 seconds: float | None, physics: str = "kinematic") -> list[EpisodeTrace]:
+    """Episodes of FollowController (config.controller) on the noisy ground truth, in
+    the ``physics`` world ("kinematic" or "mujoco")."""
     from sim.gym.env import PersonFollowingEnv
 
-    env = PersonFollowingEnv(scenario, obs_mode="state", lost_limit=math.inf, duration=seconds, noise=noise)
+    env = PersonFollowingEnv(scenario, obs_mode="state", lost_limit=math.inf, duration=seconds, noise=noise,
+                             physics=physics)
     try:
         return [_state_episode(env, seed, config) for seed in seeds]
     finally:

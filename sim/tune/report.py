@@ -12,7 +12,7 @@ import yaml
 from optuna.trial import TrialState
 
 from mpf.configio import read_yaml
-from mpf.logio import write_json_atomic
+from mpf.logio import write_json_atomic, write_text_atomic
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import COMPONENTS
 from sim.tune.space import apply, load_space, nested
@@ -36,9 +36,7 @@ def write_best_config(settings: TuneSettings, params: dict[str, Any], path: Path
     header = (f"# Best parameters of tuning study {settings.study!r} ({settings.mode} mode, "
               f"scenarios {', '.join(settings.scenarios)}).\n"
               f"# Use: mpf run SCENARIO --pipeline {DEFAULT_VARIANT} --config {path}\n")
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(header + yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
-    os.replace(tmp, path)
+    write_text_atomic(path, header + yaml.safe_dump(data, sort_keys=False))
     if load_pipeline_config(DEFAULT_VARIANT, path) != apply(settings.base(), params):
         raise RuntimeError(f"{path} does not load back to the tuned config")
 
@@ -90,7 +88,9 @@ def tune(settings: TuneSettings, plot: bool = False) -> dict:
         plot_history(study, folder / "history.png")
         files["plot"] = str(folder / "history.png")
     base_cost = default_eval["cost"]
-    summary = {"study": settings.study, "mode": settings.mode, "scenarios": list(settings.scenarios),
+    summary = {"study": settings.study, "mode": settings.mode,
+               "physics": settings.physics if settings.mode == "state" else None,
+               "scenarios": list(settings.scenarios),
                "parameters_file": settings.space.source,
                "base_config": str(settings.config) if settings.config else None,
                "completed_trials": len(completed), "resumed_trials": before,

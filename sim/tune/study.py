@@ -60,6 +60,8 @@ class TuneSettings:
     holdout_seeds: int = 3
     seconds: float | None = None
     seed: int = 0
+    physics: Literal["kinematic", "mujoco"] = "kinematic"
+    """World of the state mode (sim.tune.objective.state_traces)."""
 
     @property
     def folder(self) -> Path:
@@ -80,7 +82,8 @@ def evaluate(settings: TuneSettings, config: PipelineConfig, seeds: list[int]) -
     parts = []
     for scenario in settings.scenarios:
         if settings.mode == "state":
-            traces = state_traces(scenario, seeds, config, settings.space.state_noise, settings.seconds)
+            traces = state_traces(scenario, seeds, config, settings.space.state_noise, settings.seconds,
+                                  settings.physics)
         else:
             traces = full_traces(scenario, seeds, config, settings.seconds)
         parts.extend(components(t, settings.space.objective) for t in traces)
@@ -107,6 +110,7 @@ def _storage(settings: TuneSettings) -> JournalStorage:
 def _fingerprint(settings: TuneSettings) -> dict:
     """What the objective depends on; a study refuses to resume under other settings."""
     return {"scenarios": list(settings.scenarios), "mode": settings.mode, "seeds": settings.seeds,
+            "physics": settings.physics if settings.mode == "state" else None,
             "seconds": settings.seconds, "parameters": [p.describe() for p in settings.space.params],
             "state_noise": dataclasses.asdict(settings.space.state_noise),
             "objective": dataclasses.asdict(settings.space.objective),

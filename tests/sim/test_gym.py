@@ -61,12 +61,28 @@ def same(a, b) -> bool:
 def test_check_env_passes_in_every_obs_mode(walk_scene, obs_mode):
     kwargs = {"pipeline": cheap_pipeline()} if obs_mode == "pipeline" else {}
     env = gym.make(ID, scenario=walk_scene, obs_mode=obs_mode, render_mode="rgb_array", duration=1.0, **kwargs)
+    assert env.unwrapped.physics == "mujoco"
     check_env(env.unwrapped)
     obs, _ = env.reset(seed=0)
     assert obs in env.observation_space
     image = env.render()
     assert image.shape == (180, 320, 3) and image.dtype == np.uint8 and image.std() > 5.0
     env.close()
+
+
+def test_check_env_passes_with_kinematic_physics_the_state_default(walk_scene):
+    env = gym.make(ID, scenario=walk_scene, obs_mode="state", duration=1.0)
+    assert env.unwrapped.physics == "kinematic"
+    check_env(env.unwrapped)
+    obs, _ = env.reset(seed=0)
+    assert obs in env.observation_space
+    env.close()
+    with pytest.raises(gym.error.Error, match="physics 'kinematic' renders nothing"):
+        PersonFollowingEnv(walk_scene, obs_mode="image", physics="kinematic")
+    with pytest.raises(gym.error.Error, match="physics 'kinematic' renders nothing"):
+        PersonFollowingEnv(walk_scene, obs_mode="state", physics="kinematic", render_mode="rgb_array")
+    with pytest.raises(gym.error.Error, match="allowed: kinematic, mujoco"):
+        PersonFollowingEnv(walk_scene, physics="bullet")
 
 
 def test_same_seed_same_episode_other_seed_differs_state(walk_scene):
@@ -129,9 +145,10 @@ def test_reward_terms_add_up_and_episode_truncates_at_duration(walk_scene):
     assert {"distance", "bearing", "progress"} <= seen
 
 
-def test_collision_terminates_with_its_penalty(tmp_path):
+@pytest.mark.parametrize("physics", ["kinematic", "mujoco"])
+def test_collision_terminates_with_its_penalty(tmp_path, physics):
     path = scenes.write(tmp_path, scenes.scenario([scenes.person("pat", 1.2, 0.0, body="cylinder")]))
-    env = gym.make(ID, scenario=str(path), obs_mode="state")
+    env = gym.make(ID, scenario=str(path), obs_mode="state", physics=physics)
     env.reset(seed=0)
     for _ in range(45):
         _, reward, terminated, truncated, info = env.step(np.array([1.3, 0.0], np.float32))

@@ -1,0 +1,245 @@
+"""KinematicWorld: the scenario's robot, people and arena without MuJoCo stepping.
+
+The same timeline as the MuJoCo world under FrameClock: ``step(n)`` advances n physics
+timesteps (one exact arc: the base's wheel speeds only change at control ticks),
+``update_people`` runs every person's MotionModel to the current time, and
+``touching`` reports contacts from 2-D geometry:
+
+- people: the robot's collision prisms (chassis, riser, wheels, caster, from the MJCF)
+  against each person's collision column (the cylinder or capsule sim.humans.build
+  gives them), heights included;
+- walls and furniture: the robot's prisms against the arena's obstacle columns (floor
+  to top). An obstacle blocks the base: a move that would penetrate one stops where it
+  first touches (bisection, BLOCK_TOLERANCE), and the base counts as touching it.
+  People do not push the robot (the MuJoCo mocap people do; the env ends the episode
+  on a person contact anyway).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+import mujoco
+import numpy as np
+
+from mpf.camera import CameraModel
+from sim.arenas import ArenaConfig, ArenaLayout, Circle, LightingConfig, Rect, build_arena
+from sim.humans.build import CAPSULE_RADIUS
+from sim.humans.motion import MotionModel
+from sim.kinematic.geometry import Column, box_point_distance, boxes_overlap, prism_touches_column
+from sim.kinematic.robot import KinematicBase, robot_geometry
+from sim.robot import camera_mount
+from sim.scenario import Scenario, check_geometry
+
+BLOCK_TOLERANCE = 1e-3
+"""How close (m, along the blocked arc, about) a blocked base stops short of the obstacle."""
+NEAR_REFRESH = 0.5
+"""Obstacles within twice this (m) beyond the footprint's bound are listed with their
+distance, again after the robot has moved this far; only those that the robot may
+reach from where the list was made are tested."""
+
+
+def person_column(person) -> Column:
+    """Collision column of a resolved PersonConfig, as sim.humans.build adds it (the
+    capsule of a mesh figure is centred at half the height; the gait's pelvis bob of a
+    few mm is ignored)."""
+    height, width = float(person.height), float(person.shoulder_width)
+    if person.body == "cylinder":
+        return Column(0.5 * width, 0.0, height, capsule=False)
+    radius = CAPSULE_RADIUS * width
+    return Column(radius, radius, height - radius, capsule=True)
+
+
+@functools.lru_cache(maxsize=16)
+def _layout(arena: ArenaConfig) -> ArenaLayout:
+    return build_arena(mujoco.MjSpec(), arena)
+
+
+CHECKED_LIMIT = 4096
+_CHECKED: set = set()
+"""Scenario geometries (arena, robot start, people's starts and paths) check_geometry passed."""
+
+
+def _arena_layout(scenario: Scenario, source: str) -> ArenaLayout:
+    """The arena's walls and furniture (built into a throwaway spec once per arena: the
+    lighting, which only rendering needs, is left at its default), with the scenario's
+    start poses and waypoints checked against them as the MuJoCo world checks them."""
+    arena = dataclasses.replace(scenario.arena, lighting=LightingConfig())
+    layout = _layout(arena)
+    start = scenario.robot.start
+    key = (arena, start.x, start.y, tuple((p.start, p.path) for p in scenario.people))
+    if key not in _CHECKED:
+        check_geometry(scenario, layout, source)
+        if len(_CHECKED) >= CHECKED_LIMIT:  # random start poses: keep the memory bounded
+            _CHECKED.clear()
+        _CHECKED.add(key)
+    return layout
+
+
+class KinematicPerson:
+    """A person's scripted motion and collision column, without a body."""
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.column = person_column(cfg)
+        self._motion = MotionModel(cfg)
+
+    def update(self, t: float, robot_xy) -> None:
+        self._motion.advance(t, robot_xy)
+
+    @property
+    def state(self):
+        """The MotionState of the last update."""
+        return self._motion.state
+
+    def xy(self) -> tuple[float, float]:
+        s = self._motion.state
+        return s.x, s.y
+
+
+class KinematicWorld:
+    """Scenario ``scenario`` (resolved) as a kinematic world at time 0."""
+
+    def __init__(self, scenario: Scenario, source: str, seed: int):
+        del seed  # nothing random is drawn here (appearances only matter to rendering)
+        self.scenario = scenario
+        self.layout = _arena_layout(scenario, source)
+        robot_cfg = scenario.robot
+        self.robot = KinematicBase(robot_cfg, robot_geometry(float(robot_cfg.camera_height),
+                                                             float(robot_cfg.camera_pitch)))
+        self.people = [KinematicPerson(p) for p in scenario.people]
+        self.target_index = [p.name for p in scenario.people].index(scenario.follow.target)
+        self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(robot_cfg))
+        self.timestep = float(scenario.physics.timestep)
+        self._steps = 0
+        self._prisms = self.robot.geometry.prisms
+        self._bound = self.robot.geometry.bound
+        self._obstacles = [(*_obstacle_shape(o), _prisms_for_column(self._prisms, o.height))
+                           for o in self.layout.obstacles]
+        self._near: list = []
+        self._near_at = (math.inf, math.inf)
+        self._obstacle_contact = False
+        self.update_people()
+
+    @property
+    def time(self) -> float:
+        return self._steps * self.timestep
+
+    def step(self, n: int) -> None:
+        """Advance ``n`` timesteps along the current arc, stopping at obstacles."""
+        if n <= 0:
+            return
+        dt = n * self.timestep
+        robot = self.robot
+        end = robot.pose_after(dt)
+        contact = self._hits_obstacle(robot.base_pose_of(end))
+        # a base that already overlaps an obstacle (a start pose too close) may move out
+        share = 1.0
+        if contact and not self._hits_obstacle(robot.base_pose()):
+            share = self._free_share(dt)
+            end = robot.pose_after(share * dt)
+        robot.move(dt, end, share)
+        self._obstacle_contact = contact
+        self._steps += n
+
+    def update_people(self) -> None:
+        """Move every person to its scripted pose at the current time."""
+        x, y, _ = self.robot.base_pose()
+        robot_xy = (x, y)
+        t = self.time
+        for person in self.people:
+            person.update(t, robot_xy)
+
+    def touching(self) -> tuple[set[int], bool]:
+        """(indices of the people touching the robot, whether it touched a wall or
+        furniture during the last step)."""
+        x, y, yaw = self.robot.base_pose()
+        c, s = math.cos(yaw), math.sin(yaw)
+        people = set()
+        for index, person in enumerate(self.people):
+            px, py = person.xy()
+            dx, dy = px - x, py - y
+            column = person.column
+            if dx * dx + dy * dy >= (self._bound + column.radius) ** 2:
+                continue
+            lx, ly = c * dx + s * dy, -s * dx + c * dy
+            if any(prism_touches_column(p, lx, ly, column) for p in self._prisms):
+                people.add(index)
+        return people, self._obstacle_contact
+
+    def target_in_base(self) -> tuple[np.ndarray, np.ndarray]:
+        """The target's true (2,) position (m) and (2,) velocity (m/s) in base_link now."""
+        x, y, yaw = self.robot.base_pose()
+        state = self.people[self.target_index].state
+        c, s = math.cos(yaw), math.sin(yaw)
+        dx, dy = state.x - x, state.y - y
+        return (np.array([c * dx + s * dy, -s * dx + c * dy]),
+                np.array([c * state.vx + s * state.vy, -s * state.vx + c * state.vy]))
+
+    def people_xy(self) -> list[tuple[float, float]]:
+        """World positions (x, y) of the people (m), P of them (indexable like World's
+        (P, 2) array)."""
+        return [p.xy() for p in self.people]
+
+    # ---- obstacles ----
+
+    def _hits_obstacle(self, base: tuple[float, float, float]) -> bool:
+        x, y, yaw = base
+        moved = math.hypot(x - self._near_at[0], y - self._near_at[1])
+        if moved > NEAR_REFRESH:
+            self._near_at, moved = (x, y), 0.0
+            here = np.array([x, y])
+            reach = self._bound + 2 * NEAR_REFRESH
+            self._near = [(src.distance(here), *o) for o, src in zip(self._obstacles, self.layout.obstacles)]
+            self._near = [o for o in self._near if o[0] < reach]
+        near = [o for o in self._near if o[0] - moved < self._bound]  # the others are out of reach
+        if not near:
+            return False
+        c, s = math.cos(yaw), math.sin(yaw)
+        for _, kind, shape, prisms in near:
+            for p in prisms:
+                centre = (x + c * p.cx - s * p.cy, y + s * p.cx + c * p.cy)
+                if kind == "box":
+                    box = (*centre, p.hx, p.hy, c, s)
+                    if boxes_overlap(box, shape):
+                        return True
+                else:
+                    ox, oy, radius = shape
+                    dx, dy = ox - centre[0], oy - centre[1]
+                    if box_point_distance(c * dx + s * dy, -s * dx + c * dy, p.hx, p.hy) < radius:
+                        return True
+        return False
+
+    def _free_share(self, dt: float) -> float:
+        """The largest share of ``dt`` that the base can move along its arc unblocked."""
+        robot = self.robot
+        free, hit = 0.0, 1.0
+        v, w = robot.rates
+        reach = max(abs(v) + abs(w) * self._bound, 1e-9) * dt
+        while (hit - free) * reach > BLOCK_TOLERANCE:
+            mid = 0.5 * (free + hit)
+            if self._hits_obstacle(robot.base_pose_of(robot.pose_after(mid * dt))):
+                hit = mid
+            else:
+                free = mid
+        return free
+
+
+def _obstacle_shape(obstacle: Rect | Circle):
+    """("box", (cx, cy, hx, hy, cos, sin)) or ("disc", (cx, cy, r))."""
+    if isinstance(obstacle, Rect):
+        return "box", (obstacle.cx, obstacle.cy, obstacle.hx, obstacle.hy, math.cos(obstacle.yaw),
+                       math.sin(obstacle.yaw))
+    return "disc", (obstacle.cx, obstacle.cy, obstacle.radius)
+
+
+def _prisms_for_column(prisms, top: float) -> tuple:
+    """The robot prisms to test against a column from the floor to ``top`` (m): those
+    that reach it, less any whose footprint lies inside a larger kept one that reaches it
+    (that one touches whenever the inner one does)."""
+    kept: list = []
+    for a in sorted((p for p in prisms if p.z0 < top), key=lambda p: -p.hx * p.hy):
+        if not any(abs(a.cx - b.cx) + a.hx <= b.hx and abs(a.cy - b.cy) + a.hy <= b.hy for b in kept):
+            kept.append(a)
+    return tuple(kept)

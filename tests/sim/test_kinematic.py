@@ -1,0 +1,121 @@
+"""The kinematic world (sim.kinematic) against the MuJoCo world, and its 2-D geometry:
+same commands and scenario -> the same robot path within a few cm, the same people;
+walls stop it where they stop the simulated Dingo; the visibility test's field of view,
+range and occlusion."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mpf.camera import CameraModel
+from mpf.types import Pose2D
+from sim.gym.env import PersonFollowingEnv
+from sim.kinematic import KinematicWorld
+from sim.kinematic.robot import robot_geometry
+from sim.kinematic.visibility import TargetVisibility
+from sim.scenario import load_scenario, resolve_scenario
+from tests.sim import scenes
+
+TRACK_CM = 4.0
+"""Robot position agreement (cm) over 10 s of gentle driving (measured: 1.9 cm)."""
+
+
+def _gentle(k: int) -> np.ndarray:
+    """Command of step k (15 Hz): weaving at up to 0.9 m/s and 0.5 rad/s, with stops."""
+    t = k / 15
+    if k % 60 >= 45:
+        return np.zeros(2, np.float32)
+    return np.array([0.6 + 0.3 * math.sin(0.5 * t), 0.5 * math.sin(0.7 * t)], np.float32)
+
+
+def _pair(path, **kwargs):
+    envs = [PersonFollowingEnv(str(path), obs_mode="state", physics=p, **kwargs) for p in ("kinematic", "mujoco")]
+    for env in envs:
+        env.reset(seed=0)
+    return envs
+
+
+def test_same_commands_give_the_mujoco_robot_path_within_a_few_cm(tmp_path):
+    people = [scenes.person("tina", 3.0, 0.0, body="cylinder",
+                            path=[{"to": [8.0, 2.0], "speed": 0.8}, {"wait": 1.0}, {"to": [4.0, 4.0], "speed": 1.0}]),
+              scenes.person("bo", 2.0, -2.5, body="mesh", path=[{"to": [6.0, -2.5], "speed": 1.1}])]
+    kin, mj = _pair(scenes.write(tmp_path, scenes.scenario(people, duration=10.5)))
+    worst = {"position": 0.0, "yaw": 0.0, "odometry": 0.0, "people": 0.0}
+    for k in range(150):
+        (obs_k, *_), (obs_m, *_) = kin.step(_gentle(k)), mj.step(_gentle(k))
+        pk, pm = kin.world.robot.ground_truth()[0], mj.world.robot.ground_truth()[0]
+        worst["position"] = max(worst["position"], math.hypot(pk.x - pm.x, pk.y - pm.y))
+        worst["yaw"] = max(worst["yaw"], abs(math.remainder(pk.yaw - pm.yaw, 2 * math.pi)))
+        worst["odometry"] = max(worst["odometry"], float(np.hypot(*(obs_k["odometry"][:2] - obs_m["odometry"][:2]))))
+        worst["people"] = max(worst["people"], float(np.abs(np.array(kin.world.people_xy()) - mj.world.people_xy()).max()))
+    assert kin.world.time == pytest.approx(mj.world.time) == pytest.approx(10.0)
+    assert math.hypot(pm.x, pm.y) > 4.0  # it really drove
+    assert worst["position"] < TRACK_CM / 100 and worst["odometry"] < TRACK_CM / 100
+    assert worst["yaw"] < math.radians(1.0)
+    assert worst["people"] < 1e-9  # same MotionModel, same tick times
+
+
+def test_a_wall_stops_the_robot_where_it_stops_the_mujoco_robot(tmp_path):
+    data = scenes.scenario([scenes.person("pat", 4.0, 0.0, body="cylinder")], duration=4.0,
+                           robot={"start": {"x": 0.0, "y": 0.0, "yaw": math.pi / 2}})
+    data["arena"] = {"type": "corridor"}
+    kin, mj = _pair(scenes.write(tmp_path, data))
+    touched = []
+    for _ in range(45):
+        (_, _, _, _, info_k), (_, _, _, _, info_m) = (env.step(np.array([0.5, 0.0], np.float32)) for env in (kin, mj))
+        touched.append((info_k["touched_obstacle"], info_m["touched_obstacle"]))
+    pk, pm = kin.world.robot.ground_truth()[0], mj.world.robot.ground_truth()[0]
+    assert touched[-1] == (True, True) and not any(k for k, _ in touched[:10])
+    assert 0.5 < pk.y < 1.25 and abs(pk.y - pm.y) < 0.02  # pressed against the wall at y = 1.25
+    odometry_y = kin.world.robot.odometry().pose.x  # forward = +y: the wheels stall at the wall
+    assert odometry_y == pytest.approx(pk.y, abs=0.01)
+
+
+def test_robot_geometry_comes_from_the_dingo_model():
+    geometry = robot_geometry(0.88, 0.0)
+    assert geometry.wheels.radius == pytest.approx(0.049) and geometry.wheels.separation == pytest.approx(0.4524)
+    assert geometry.axle_x == pytest.approx(0.099)
+    chassis = max(geometry.prisms, key=lambda p: p.hx * p.hy)
+    assert (chassis.hx, chassis.hy) == pytest.approx((0.276, 0.26))
+    assert max(p.z1 for p in geometry.prisms) == pytest.approx(0.88 + 0.0145 - 0.0125)  # riser top
+
+
+def _world(tmp_path, people, **extra) -> KinematicWorld:
+    path = scenes.write(tmp_path, scenes.scenario(people, **extra))
+    scenario, source = load_scenario(str(path))
+    return KinematicWorld(resolve_scenario(scenario, 0), source, 0)
+
+
+def _visibility(world: KinematicWorld) -> TargetVisibility:
+    return TargetVisibility(world.scenario, world.layout, world.camera, world.target_index)
+
+
+def test_field_of_view_matches_the_camera_projection(tmp_path):
+    world = _world(tmp_path, [scenes.person("tina", 3.0, 0.0, body="cylinder")],
+                   robot={"camera_pitch": 0.3})
+    visibility = _visibility(world)
+    camera: CameraModel = world.camera
+    rng = np.random.default_rng(0)
+    for x, y in rng.uniform(-6.0, 6.0, (300, 2)):
+        uv, depth = camera.project(np.array([[x, y, camera.mount.z]]))
+        projected = bool(depth[0] > 0 and 0.0 <= uv[0, 0] <= camera.intrinsics.width)
+        assert visibility.in_view(Pose2D(0.0, 0.0, 0.0), [(x, y)]) == projected
+
+
+def test_occlusion_by_people_and_walls_and_the_range_limit(tmp_path):
+    people = [scenes.person("tina", 4.0, 0.0, body="cylinder"), scenes.person("bo", 2.0, 0.0, body="cylinder")]
+    world = _world(tmp_path, people, arena={"type": "corridor"})
+    visibility = _visibility(world)
+    robot = Pose2D(0.0, 0.0, 0.0)
+    assert not visibility.in_view(robot, [(4.0, 0.0), (2.0, 0.0)])      # bo stands in the line of sight
+    assert visibility.in_view(robot, [(4.0, 0.0), (2.0, 0.35)])         # half of tina shows past bo
+    assert visibility.in_view(robot, [(4.0, 0.0), (6.0, 0.0)])          # bo behind her hides nothing
+    assert not visibility.in_view(robot, [(5.0, 2.0), (-3.0, 0.0)])      # behind the left wall (y = 1.25)
+    # behind the corridor's first pillar; then beyond the range
+    pillar = next(o for o in world.layout.obstacles if o.name == "arena/pillar_0")
+    behind = (pillar.cx + 1.5, pillar.cy + 1.5 * pillar.cy / pillar.cx)
+    assert not visibility.in_view(robot, [behind, (-3.0, 0.0)])
+    far = _visibility(_world(tmp_path, [scenes.person("tina", 3.0, 0.0, body="cylinder")]))
+    assert far.in_view(robot, [(far.range - 0.1, 0.0)]) and not far.in_view(robot, [(far.range + 0.1, 0.0)])
