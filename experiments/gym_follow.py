@@ -11,6 +11,8 @@ import math
 import os
 import time
 
+os.environ.setdefault("MUJOCO_GL", "egl")  # the image and pipeline runs of --bench render headless
+
 import gymnasium as gym
 import numpy as np
 
@@ -18,9 +20,10 @@ import sim.gym
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from sim.gym.observations import StateNoise
 
-BENCH_RUNS = (("state", "kinematic", 60.0), ("state", "mujoco", 10.0), ("image", "mujoco", 6.0),
-              ("pipeline", "mujoco", 6.0))
-"""(obs_mode, physics, sim seconds stepped) of the benchmark."""
+BENCH_RUNS = (("state", "kinematic", 60.0, True), ("state", "kinematic", 60.0, False),
+              ("state", "mujoco", 10.0, True), ("image", "mujoco", 6.0, True), ("pipeline", "mujoco", 6.0, True))
+"""(obs_mode, physics, sim seconds stepped, through gymnasium.make's wrappers (else env.unwrapped))
+of the benchmark."""
 
 
 def follow_episode(scenario: str, seed: int, noise: StateNoise) -> tuple[float, dict[str, float], dict]:
@@ -71,9 +74,10 @@ def bench(scenario: str) -> None:
     torch.set_num_threads(1)
     print(f"scenario {scenario}, one core, replaying a PID-following drive; real time = sim s / s")
     actions = recorded_follow(scenario, int(max(r[2] for r in BENCH_RUNS) * 15) + 30)
-    for mode, physics, seconds in BENCH_RUNS:
+    for mode, physics, seconds, wrapped in BENCH_RUNS:
         env = gym.make(sim.gym.ENV_ID, scenario=scenario, obs_mode=mode, physics=physics,
                        duration=seconds + 0.5, lost_limit=math.inf)
+        env = env if wrapped else env.unwrapped
         start = time.perf_counter()
         env.reset(seed=0)
         reset = time.perf_counter() - start
@@ -90,8 +94,9 @@ def bench(scenario: str) -> None:
                 sim_seconds += info["time"] - t0
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         env.close()
-        print(f"  {mode:<8} {physics:<9} {steps / wall:8.0f} steps/s {sim_seconds / wall:7.1f}x real time (wall)"
-              f"  {steps / cpu:8.0f} steps/s {sim_seconds / cpu:7.1f}x (CPU)  reset {reset:.2f} s, {steps} steps")
+        print(f"  {mode:<8} {physics:<9} {'' if wrapped else 'unwrapped':<9} {steps / wall:8.0f} steps/s "
+              f"{sim_seconds / wall:7.1f}x real time (wall)  {steps / cpu:8.0f} steps/s {sim_seconds / cpu:7.1f}x (CPU)"
+              f"  reset {reset:.2f} s, {steps} steps")
 
 
 def main() -> None:

@@ -26,10 +26,19 @@ from sim.robot import (
 
 
 def ramp(target: float, previous: float, limit: float, max_acc: float, dt: float) -> float:
-    """Clamp ``target`` to [-limit, limit], then step from ``previous`` by at most max_acc * dt."""
-    goal = min(max(target, -limit), limit)
+    """Clamp ``target`` to [-limit, limit], then step from ``previous`` by at most max_acc * dt.
+
+    The clamps are min(max(x, -a), a) spelled out (it runs at every control tick)."""
+    goal = -limit if -limit > target else target
+    if limit < goal:
+        goal = limit
     step = max_acc * dt
-    return previous + min(max(goal - previous, -step), step)
+    change = goal - previous
+    if -step > change:
+        change = -step
+    if step < change:
+        change = step
+    return previous + change
 
 
 def simulated_geometry(model: mujoco.MjModel) -> DiffDriveGeometry:
@@ -46,33 +55,51 @@ class VelocityRamp:
     """
 
     def __init__(self, cfg: RobotConfig, t: float):
-        self._cfg = cfg
-        self._command, self._command_time = Command.zero(), -math.inf
-        self.applied = Command.zero()
-        """The clamped, ramped command of the latest cycle."""
+        self._timeout = cfg.cmd_timeout
+        lim = cfg.limits
+        self._max_v, self._max_acc_v, self._max_w, self._max_acc_w = lim.max_v, lim.max_acc_v, lim.max_w, lim.max_acc_w
+        self._command_v = self._command_w = 0.0
+        self._command_time = -math.inf
+        self._v = self._w = 0.0  # the applied command
+        self._applied: Command | None = None
         self._last_step = t
         self.rejected = 0
         """How many non-finite commands were replaced by zero."""
 
+    @property
+    def applied(self) -> Command:
+        """The clamped, ramped command of the latest cycle."""
+        if self._applied is None:
+            self._applied = Command(self._v, self._w)
+        return self._applied
+
     def command(self, cmd: Command, t: float) -> None:
         """Take a velocity command arriving at ``t``; non-finite ones count as zero."""
-        if not (math.isfinite(cmd.v) and math.isfinite(cmd.w)):
+        v, w = cmd.v, cmd.w
+        if not (math.isfinite(v) and math.isfinite(w)):
             self.rejected += 1
-            cmd = Command.zero()
-        self._command, self._command_time = cmd, t
+            v = w = 0.0
+        self._command_v, self._command_w, self._command_time = v, w, t
 
     def step(self, t: float) -> Command:
         """One controller cycle at ``t``: the new applied command."""
+        self.step_rates(t)
+        return self.applied
+
+    def step_rates(self, t: float) -> tuple[float, float]:
+        """``step`` as the (v m/s, w rad/s) of the new applied command."""
         dt = t - self._last_step
         if dt < 0:
             raise ValueError(f"control_step time went back from {self._last_step} to {t}")
         self._last_step = t
-        fresh = t - self._command_time <= self._cfg.cmd_timeout
-        target = self._command if fresh else Command.zero()
-        lim = self._cfg.limits
-        self.applied = Command(ramp(target.v, self.applied.v, lim.max_v, lim.max_acc_v, dt),
-                               ramp(target.w, self.applied.w, lim.max_w, lim.max_acc_w, dt))
-        return self.applied
+        if t - self._command_time <= self._timeout:  # fresh
+            v, w = self._command_v, self._command_w
+        else:
+            v = w = 0.0
+        self._v = v = ramp(v, self._v, self._max_v, self._max_acc_v, dt)
+        self._w = w = ramp(w, self._w, self._max_w, self._max_acc_w, dt)
+        self._applied = None
+        return v, w
 
 
 class DingoBase:

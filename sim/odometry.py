@@ -33,13 +33,16 @@ class WheelOdometry:
 
     def __init__(self, geometry: DiffDriveGeometry, left: float, right: float, stamp: float):
         self._geometry = geometry
-        self._wheels = (left, right)
+        self._left, self._right = left, right
         self._x = self._y = self._heading = 0.0
-        self._latest = Odometry(stamp, Pose2D(0.0, 0.0, 0.0), 0.0, 0.0)
+        self._stamp, self._yaw, self._v, self._w = stamp, 0.0, 0.0, 0.0
+        self._latest: Odometry | None = None
 
     @property
     def latest(self) -> Odometry:
         """The most recent estimate."""
+        if self._latest is None:
+            self._latest = Odometry(self._stamp, Pose2D(self._x, self._y, self._yaw), self._v, self._w)
         return self._latest
 
     def update(self, left: float, right: float, stamp: float) -> Odometry:
@@ -48,19 +51,28 @@ class WheelOdometry:
         Each interval is integrated exactly as an arc of constant curvature; the
         velocities are the interval's mean rates (zero for a zero-length interval).
         """
-        distance, turn = self._geometry.body_motion(left - self._wheels[0], right - self._wheels[1])
+        self.advance(left, right, stamp)
+        return self.latest
+
+    def advance(self, left: float, right: float, stamp: float) -> None:
+        """``update`` without building the Odometry (``latest`` builds it on demand)."""
+        distance, turn = self._geometry.body_motion(left - self._left, right - self._right)
+        heading = self._heading
         if abs(turn) < 1e-9:
-            mid = self._heading + turn / 2
+            mid = heading + turn / 2
             self._x += distance * math.cos(mid)
             self._y += distance * math.sin(mid)
         else:
-            radius = distance / turn
-            self._x += radius * (math.sin(self._heading + turn) - math.sin(self._heading))
-            self._y -= radius * (math.cos(self._heading + turn) - math.cos(self._heading))
-        self._heading += turn
-        dt = stamp - self._latest.stamp
-        v, w = (distance / dt, turn / dt) if dt > 0 else (0.0, 0.0)
-        self._wheels = (left, right)
-        yaw = math.remainder(self._heading, 2 * math.pi)
-        self._latest = Odometry(stamp, Pose2D(self._x, self._y, yaw), v, w)
-        return self._latest
+            arc = distance / turn
+            self._x += arc * (math.sin(heading + turn) - math.sin(heading))
+            self._y -= arc * (math.cos(heading + turn) - math.cos(heading))
+        self._heading = heading = heading + turn
+        dt = stamp - self._stamp
+        if dt > 0:
+            self._v, self._w = distance / dt, turn / dt
+        else:
+            self._v = self._w = 0.0
+        self._left, self._right = left, right
+        self._stamp = stamp
+        self._yaw = math.remainder(heading, 2 * math.pi)
+        self._latest = None

@@ -23,10 +23,11 @@ class FrameClock:
         self._timestep = world.scenario.physics.timestep
         self._control_dt = 1.0 / world.scenario.robot.control_rate
         self._frame_dt = 1.0 / world.scenario.camera.fps
-        self._duration = duration
+        self._end = duration + 1e-9
         self._on_tick = on_tick
         self._ticks = 0
         self._frames = 0
+        self._control = self._frame = (0.0, 0)  # (time s, physics step) of the next tick / frame
         self._step = 0  # physics steps taken
         self.seq = -1
         """Index of the frame time reached last (frame k is at k / fps s)."""
@@ -41,22 +42,25 @@ class FrameClock:
         """Run to the next frame time (control ticks due on the way run first, as in
         SimRobot); False, without moving, once that time is past ``duration``."""
         world, timestep = self.world, self._timestep
+        control_step = world.robot.control_step
         while True:
-            t_control = self._ticks * self._control_dt
-            t_frame = self._frames * self._frame_dt
-            if min(t_control, t_frame) > self._duration + 1e-9:
+            (t_control, control_at), (t_frame, frame_at) = self._control, self._frame
+            if min(t_control, t_frame) > self._end:
                 return False
-            control_at, frame_at = round(t_control / timestep), round(t_frame / timestep)
-            target = min(control_at, frame_at)
+            target = control_at if control_at < frame_at else frame_at
             if target > self._step:
                 world.step(target - self._step)
                 self._step = target
             if control_at <= target:
                 world.update_people()
-                world.robot.control_step(world.time)
+                control_step(world.time)
                 self._ticks += 1
+                t = self._ticks * self._control_dt
+                self._control = (t, round(t / timestep))
                 self._on_tick(world)
             if frame_at <= target:
                 self.seq = self._frames
                 self._frames += 1
+                t = self._frames * self._frame_dt
+                self._frame = (t, round(t / timestep))
                 return True

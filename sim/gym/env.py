@@ -102,10 +102,11 @@ class PersonFollowingEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": cam.fps}
         self._frame_dt, self._latency = 1.0 / cam.fps, cam.latency
         limits = self._scenario.robot.limits
-        self._limits = np.array([limits.max_v, limits.max_w])
+        self._limits = (float(limits.max_v), float(limits.max_w))
         self._normalized = normalized_actions
-        bound = np.ones(2, np.float32) if normalized_actions else self._limits.astype(np.float32)
+        bound = np.ones(2, np.float32) if normalized_actions else np.array(self._limits, np.float32)
         self.action_space = spaces.Box(-bound, bound, dtype=np.float32)
+        self._low, self._high = self.action_space.low.tolist(), self.action_space.high.tolist()
         self.observation_space = observation_space(obs_mode, cam.resolution)
         self.world: World | KinematicWorld | None = None
         self._clock: SimRobot | FrameClock | None = None
@@ -147,25 +148,28 @@ class PersonFollowingEnv(gym.Env):
             raise error.ResetNeeded("call reset() before step()")
         world = self.world
         follow = world.scenario.follow
-        holding = world.time < follow.start_after
-        self._clock.send(Command.zero() if holding else self._command(action))
-        self._touched = [False, False]
         start = world.time
+        holding = start < follow.start_after
+        self._clock.send(Command.zero() if holding else self._command(action))
+        self._touched = touched = [False, False]
         arrived = self._next_frame()
-        dt = world.time - start
+        now = world.time
+        dt = now - start
         position, velocity = world.target_in_base()
-        self._lost_seconds = 0.0 if self._visible else self._lost_seconds + dt
-        outcome = StepOutcome(dt, position, self._error, *self._touched, self._visible)
+        (x, y), velocity = position.tolist(), velocity.tolist()
+        visible = self._visible
+        self._lost_seconds = lost = 0.0 if visible else self._lost_seconds + dt
+        outcome = StepOutcome(dt, (x, y), self._error, touched[0], touched[1], visible)
         terms = reward_terms(self._reward, follow.distance, outcome)
-        self._error = distance_error(position, follow.distance)
+        self._error = distance_error((x, y), follow.distance)
         reward = float(sum(terms.values()))
-        terminated = self._touched[0] or self._lost_seconds > self.lost_limit
+        terminated = touched[0] or lost > self.lost_limit
         truncated = not arrived or self._next_frame_time() > self._duration
-        info = {"time": world.time, "reward_terms": terms, "reward": reward,
-                "distance": float(np.hypot(*position)), "bearing": math.atan2(position[1], position[0]),
-                "target_in_view": self._visible, "lost_seconds": self._lost_seconds,
-                "touched_person": self._touched[0], "touched_obstacle": self._touched[1], "holding": holding}
-        return self._observe(position, velocity), reward, terminated, truncated, info
+        info = {"time": now, "reward_terms": terms, "reward": reward,
+                "distance": abs(complex(x, y)), "bearing": math.atan2(y, x),  # libm hypot, as np.hypot
+                "target_in_view": visible, "lost_seconds": lost,
+                "touched_person": touched[0], "touched_obstacle": touched[1], "holding": holding}
+        return self._observe((x, y), velocity), reward, terminated, truncated, info
 
     def render(self):
         """The camera image (H, W, 3) uint8: the latest delivered frame, or in state mode
@@ -199,10 +203,16 @@ class PersonFollowingEnv(gym.Env):
         self._clock, self._renderer = None, None
 
     def _command(self, action) -> Command:
-        a = np.clip(np.asarray(action, np.float64).reshape(2), self.action_space.low, self.action_space.high)
+        """The action clipped to the action box (as np.clip: NaN stays NaN), scaled when normalized."""
+        if type(action) is np.ndarray and action.shape == (2,) and action.dtype.char in "efd":  # float16/32/64
+            v, w = action.tolist()  # exact Python floats, without the float64 copy
+        else:
+            v, w = np.asarray(action, np.float64).reshape(2).tolist()
+        (v_low, w_low), (v_high, w_high) = self._low, self._high
+        v, w = min(max(v, v_low), v_high), min(max(w, w_low), w_high)
         if self._normalized:
-            a = a * self._limits
-        return Command(float(a[0]), float(a[1]))
+            v, w = v * self._limits[0], w * self._limits[1]
+        return Command(v, w)
 
     def _on_tick(self, world: World) -> None:
         people, obstacle = world.touching()
@@ -235,7 +245,8 @@ class PersonFollowingEnv(gym.Env):
             return (self._clock.seq + 1) * self._frame_dt - 1e-9
         return (self._seq + 1) * self._frame_dt + self._latency + self.world.model.opt.timestep
 
-    def _observe(self, position: np.ndarray, velocity: np.ndarray) -> dict:
+    def _observe(self, position, velocity) -> dict:
+        """The observation of ``obs_mode``; position, velocity: (2,) the target's true ones in base_link."""
         odom = self.world.robot.odometry()
         if self.obs_mode == "image":
             return image_observation(self._image, odom)

@@ -75,16 +75,21 @@ def image_observation(image: np.ndarray, odom: Odometry) -> dict:
     return {"image": image.copy(), "odometry": odometry_vector(odom)}
 
 
-def state_observation(position: np.ndarray, velocity: np.ndarray, visible: bool, noise: StateNoise,
+def state_observation(position, velocity, visible: bool, noise: StateNoise,
                       rng: np.random.Generator, odom: Odometry) -> dict:
-    """Ground truth through ``noise`` (one dropout draw per step, then the Gaussians)."""
+    """Ground truth (position (2,) m and velocity (2,) m/s in base_link, arrays or float
+    pairs) through ``noise`` (one dropout draw per step, then the Gaussians)."""
     seen = not (noise.hide_out_of_view and not visible)
     if noise.dropout > 0.0:
         seen &= bool(rng.random() >= noise.dropout)
-    target = np.zeros(4, np.float32)
-    if seen:
+    if not seen:
+        target = np.zeros(4, np.float32)
+    elif noise.position_std > 0 or noise.velocity_std > 0:
+        target = np.empty(4, np.float32)
         target[:2] = position + rng.normal(0.0, noise.position_std, 2) if noise.position_std > 0 else position
         target[2:] = velocity + rng.normal(0.0, noise.velocity_std, 2) if noise.velocity_std > 0 else velocity
+    else:
+        target = np.array([position[0], position[1], velocity[0], velocity[1]], np.float32)
     return {"target": target, "has_target": int(seen), "odometry": odometry_vector(odom)}
 
 

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import NamedTuple, Sequence
 
 TERMS = ("distance", "bearing", "progress", "collision", "obstacle", "lost")
 
@@ -40,23 +39,22 @@ class RewardConfig:
         doc="penalty per second with the target out of view", unit="1/s", range=(0.0, None)))
 
 
-@dataclass(frozen=True)
-class StepOutcome:
+class StepOutcome(NamedTuple):
     """What one env step did, in ground truth.
 
-    target : (2,) target position in base_link (m) at the end of the step.
+    target : (x, y) target position in base_link (m) at the end of the step.
     """
 
     dt: float
-    target: np.ndarray
+    target: Sequence[float]
     previous_error: float
     touched_person: bool
     touched_obstacle: bool
     target_in_view: bool
 
 
-def distance_error(target: np.ndarray, follow_distance: float) -> float:
-    """|horizontal distance - follow_distance| (m) for a (2,) base_link position."""
+def distance_error(target: Sequence[float], follow_distance: float) -> float:
+    """|horizontal distance - follow_distance| (m) for an (x, y) base_link position."""
     return abs(math.hypot(target[0], target[1]) - follow_distance)
 
 

@@ -42,8 +42,12 @@ class MotionState:
         return Pose2D(self.x, self.y, self.yaw)
 
 
+PI = math.pi
+TWO_PI = 2.0 * math.pi
+
+
 def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+    return (angle + PI) % TWO_PI - PI
 
 
 _WALK_TO, _APPROACH, _TURN, _WAIT = range(4)
@@ -53,9 +57,11 @@ _WALK_TO, _APPROACH, _TURN, _WAIT = range(4)
 class MotionModel:
     """Deterministic integrator of a resolved ``PersonConfig``'s path and speed events.
 
-    Scalar floats and per-step tables (no numpy, no isinstance in the sub-step loop:
-    it runs at every control tick of every person, and the kinematic world needs it
-    fast).
+    Scalar floats and per-step tables (no numpy, no isinstance, no allocation in the
+    sub-step loop: it runs at every control tick of every person, and the kinematic
+    world needs it fast). The MotionState is built on demand. In the sub-step the
+    clamps min(max(a, lo), hi) and _wrap are spelled out inline (same operations,
+    hence the same floats, without the calls).
     """
 
     def __init__(self, cfg: PersonConfig):
@@ -78,6 +84,7 @@ class MotionModel:
             ((float(e.at), float(e.speed_scale)) for e in cfg.events
              if isinstance(e, SpeedEvent)), key=lambda e: e[0])
         self._next_event = 0
+        self._next_event_at = self._speed_events[0][0] if self._speed_events else math.inf
         self._factor = self._scale
         self._x, self._y = float(cfg.start.x), float(cfg.start.y)
         self._yaw = _wrap(float(cfg.start.yaw))
@@ -86,7 +93,7 @@ class MotionModel:
         self._t = 0.0
         self._index = 0 if path else None
         self._waited = 0.0
-        self._state = self._make_state()
+        self._state: MotionState | None = None
 
     @property
     def step_index(self) -> int | None:
@@ -95,47 +102,70 @@ class MotionModel:
 
     @property
     def state(self) -> MotionState:
+        if self._state is None:
+            self._state = MotionState(self._x, self._y, self._yaw, math.hypot(self._vx, self._vy),
+                                      self._vx, self._vy)
         return self._state
 
-    def _make_state(self) -> MotionState:
-        return MotionState(self._x, self._y, self._yaw, math.hypot(self._vx, self._vy), self._vx, self._vy)
+    @property
+    def position(self) -> tuple[float, float]:
+        """(x, y) world position (m), as in ``state``."""
+        return self._x, self._y
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """(vx, vy) world velocity (m/s), as in ``state``."""
+        return self._vx, self._vy
 
     def advance(self, t: float, robot_xy) -> MotionState:
         """Integrate up to episode time ``t`` (s, non-decreasing) with the robot at
         ``robot_xy`` ((2,) m, world) and return the new state."""
-        if t < self._t - 1e-9:
-            raise ValueError(f"time went backwards: {t} < {self._t}")
-        n = max(0, math.ceil((t - self._t) / MAX_DT - 1e-9))
-        if n:
-            rx, ry = float(robot_xy[0]), float(robot_xy[1])
-            for _ in range(n):
-                h = min(MAX_DT, t - self._t)
-                if self._index is not None or self._speed or self._vx or self._vy:  # else: at rest for good
-                    self._substep(h, rx, ry)
-                self._t += h
-            self._state = self._make_state()
-        self._t = max(self._t, t)
-        return self._state
+        self.integrate(t, float(robot_xy[0]), float(robot_xy[1]))
+        return self.state
 
-    def _substep(self, h: float, rx: float, ry: float) -> None:
-        for _ in range(self._n + 1):  # instantaneous steps finish in place
-            if self._index is None or not self._step_done(self._index, rx, ry):
-                break
-            self._index += 1
-            if self._index >= self._n:
-                self._index = 0 if self._loop else None
-            self._waited = 0.0
+    def integrate(self, t: float, rx: float, ry: float) -> None:
+        """``advance`` with the robot at (rx, ry) (m, world), without building the state."""
+        now = self._t
+        if t < now - 1e-9:
+            raise ValueError(f"time went backwards: {t} < {now}")
+        if self._index is None and not (self._speed or self._vx or self._vy):  # at rest for good
+            if t > now:
+                self._t = t
+            return
+        n = math.ceil((t - now) / MAX_DT - 1e-9)
+        if n > 0:
+            for _ in range(n):
+                h = min(MAX_DT, t - now)
+                if self._index is not None or self._speed or self._vx or self._vy:  # else: at rest for good
+                    self._substep(h, rx, ry, now)
+                now += h
+            self._t = now
+            self._state = None
+        if t > now:
+            self._t = t
+
+    def _substep(self, h: float, rx: float, ry: float, now: float) -> None:
+        """One sub-step of ``h`` s starting at time ``now`` (s)."""
         index = self._index
+        finished = 0
+        while index is not None and finished <= self._n and self._step_done(index, rx, ry):
+            index += 1  # instantaneous steps finish in place
+            if index >= self._n:
+                index = 0 if self._loop else None
+            self._index = index
+            self._waited = 0.0
+            finished += 1
         kind = _WAIT if index is None else self._kind[index]
         if kind <= _APPROACH:
-            self._walk(index, kind, h, rx, ry)
+            self._walk(index, kind, h, rx, ry, now)
             return
-        self._speed = max(0.0, self._speed - ACCEL * h)  # standing: no goal to move to
+        speed = self._speed - ACCEL * h  # standing: no goal to move to
+        self._speed = speed if speed > 0.0 else 0.0
         self._vx = self._vy = 0.0
         if index is None:
             return
         if kind == _TURN:
-            self._turn_toward(self._param[index], h)
+            self._yaw = self._turned(self._param[index], YAW_RATE * h)
         else:
             self._waited += h
 
@@ -149,31 +179,58 @@ class MotionModel:
             return abs(_wrap(param - self._yaw)) <= ALIGNED
         return self._waited >= param - 1e-9
 
-    def _walk(self, index: int, kind: int, h: float, rx: float, ry: float) -> None:
-        events = self._speed_events
-        while self._next_event < len(events) and events[self._next_event][0] <= self._t:
-            self._factor = self._scale * events[self._next_event][1]
-            self._next_event += 1
-        goal_x, goal_y = self._param[index] if kind == _WALK_TO else (rx, ry)
-        dx, dy = goal_x - self._x, goal_y - self._y
+    def _walk(self, index: int, kind: int, h: float, rx: float, ry: float, now: float) -> None:
+        if self._next_event_at <= now:
+            events = self._speed_events
+            while self._next_event < len(events) and events[self._next_event][0] <= now:
+                self._factor = self._scale * events[self._next_event][1]
+                self._next_event += 1
+            self._next_event_at = events[self._next_event][0] if self._next_event < len(events) else math.inf
+        if kind == _WALK_TO:
+            goal_x, goal_y = self._param[index]
+        else:
+            goal_x, goal_y = rx, ry
+        x, y = self._x, self._y
+        dx, dy = goal_x - x, goal_y - y
         distance = math.hypot(dx, dy)
         remaining = distance if kind == _WALK_TO else distance - self._param[index]
-        ux, uy = (dx / distance, dy / distance) if distance > 0 else (0.0, 0.0)
+        if not remaining > 0.0:  # max(0.0, remaining)
+            remaining = 0.0
+        if distance > 0:
+            ux, uy = dx / distance, dy / distance
+        else:
+            ux = uy = 0.0
         heading = math.atan2(uy, ux)
-        self._turn_toward(heading, h)
-        target = self._cruise[index] * self._factor * max(0.0, math.cos(_wrap(heading - self._yaw)))
+        self._yaw = yaw = self._turned(heading, YAW_RATE * h)
+        alignment = math.cos((heading - yaw + PI) % TWO_PI - PI)  # cos(_wrap(heading - yaw))
+        target = self._cruise[index] * self._factor * (alignment if alignment > 0.0 else 0.0)
         if self._brake[index]:
-            target = min(target, math.sqrt(2.0 * ACCEL * max(0.0, remaining)))
-        speed = min(max(target, self._speed - ACCEL * h), self._speed + ACCEL * h)
+            stop = math.sqrt(2.0 * ACCEL * remaining)
+            if stop < target:
+                target = stop
+        speed = self._speed
+        slowest, fastest = speed - ACCEL * h, speed + ACCEL * h
+        speed = slowest if slowest > target else target
+        if fastest < speed:
+            speed = fastest
         self._speed = speed
-        travel = min(speed * h, max(0.0, remaining))
-        self._x += travel * ux
-        self._y += travel * uy
-        self._vx, self._vy = (travel / h) * ux, (travel / h) * uy
+        travel = speed * h
+        if remaining < travel:
+            travel = remaining
+        self._x = x + travel * ux
+        self._y = y + travel * uy
+        rate = travel / h
+        self._vx, self._vy = rate * ux, rate * uy
 
-    def _turn_toward(self, heading: float, h: float) -> None:
-        error = _wrap(heading - self._yaw)
-        self._yaw = _wrap(self._yaw + min(max(error, -YAW_RATE * h), YAW_RATE * h))
+    def _turned(self, heading: float, step: float) -> float:
+        """The yaw turned toward ``heading`` by at most ``step`` (rad)."""
+        yaw = self._yaw
+        turn = (heading - yaw + PI) % TWO_PI - PI  # _wrap(heading - yaw), clamped to [-step, step]
+        if -step > turn:
+            turn = -step
+        if step < turn:
+            turn = step
+        return (yaw + turn + PI) % TWO_PI - PI
 
 
 def path_points(cfg: PersonConfig) -> np.ndarray:

@@ -103,10 +103,10 @@ class KinematicBase:
 
     def control_step(self, t: float) -> None:
         """One controller cycle at ``t`` (s): odometry, limits, new wheel speeds."""
-        applied = self._ramp.step(t)
-        self._odometry.update(self._left, self._right, stamp=t)
-        self._rate_left, self._rate_right = self._nominal.wheel_speeds(applied.v, applied.w)
-        self._v, self._w = self._true.body_motion(self._rate_left, self._rate_right)
+        v, w = self._ramp.step_rates(t)
+        self._odometry.advance(self._left, self._right, t)
+        self._rate_left, self._rate_right = left, right = self._nominal.wheel_speeds(v, w)
+        self._v, self._w = self._true.body_motion(left, right)
 
     @property
     def applied_command(self) -> Command:
@@ -154,14 +154,16 @@ class KinematicBase:
         x, y, yaw = axle_pose
         return x - self._axle * math.cos(yaw), y - self._axle * math.sin(yaw), yaw
 
-    def move(self, dt: float, axle_pose: tuple[float, float, float], share: float = 1.0) -> None:
+    def move(self, dt: float, axle_pose: tuple[float, float, float], share: float = 1.0,
+             base_pose: tuple[float, float, float] | None = None) -> None:
         """Finish an interval of ``dt`` s at ``axle_pose``: pose_after(dt), or when an
         obstacle blocks the base, pose_after(share * dt) (the wheels then stall there,
-        as the simulated wheels' torque limit makes them do against a wall)."""
-        x, y, yaw = axle_pose
-        yaw = math.remainder(yaw, 2 * math.pi)
+        as the simulated wheels' torque limit makes them do against a wall).
+        ``base_pose``: base_pose_of(axle_pose) when the caller has it."""
+        x, y, unwrapped = axle_pose
+        yaw = math.remainder(unwrapped, 2 * math.pi)
         self._x, self._y, self._yaw = x, y, yaw
-        self._base = self.base_pose_of((x, y, yaw))
+        self._base = base_pose if base_pose is not None and yaw == unwrapped else self.base_pose_of((x, y, yaw))
         self._left += self._rate_left * dt * share
         self._right += self._rate_right * dt * share
         self._moving = share == 1.0

@@ -20,6 +20,7 @@ are cached per (lens cell, target cell) of a CELL grid.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 from mpf.camera import CameraModel
@@ -54,16 +55,7 @@ class TargetVisibility:
         self._radius = radii[target]
         self._offsets = [self._radius * (2 * i / (RAYS - 1) - 1) for i in range(RAYS)]
         self._others = [(i, radii[i]) for i in range(len(radii)) if i != target]
-        tall = [o for o in layout.obstacles if o.height > mount.z]
-        self._edges = []  # (ax, ay, fx, fy, x_lo, y_lo, x_hi, y_hi)
-        for o in tall:
-            if isinstance(o, Rect):
-                q = o.polygon()
-                for i in range(4):
-                    (ax, ay), (bx, by) = q[i], q[(i + 1) % 4]
-                    self._edges.append((float(ax), float(ay), float(bx - ax), float(by - ay),
-                                        min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)))
-        self._pillars = [(o.cx, o.cy, o.radius) for o in tall if isinstance(o, Circle)]
+        self._edges, self._pillars = _tall_obstacles(layout, mount.z)
         self._cache: dict[tuple[int, int, int, int], tuple] = {}
 
     def in_view(self, robot: Pose2D, people_xy) -> bool:
@@ -128,6 +120,23 @@ class TargetVisibility:
             found = tuple(e[:4] for e in self._edges if e[4] <= x1 and e[6] >= x0 and e[5] <= y1 and e[7] >= y0)
             self._cache[key] = found
         return found
+
+
+@functools.lru_cache(maxsize=16)
+def _tall_obstacles(layout: ArenaLayout, lens_z: float) -> tuple[tuple, tuple]:
+    """The obstacles of ``layout`` taller than ``lens_z`` (m): the rectangles' edges
+    (ax, ay, fx, fy, x_lo, y_lo, x_hi, y_hi) (from a, along f, with their bounding box)
+    and the pillars (cx, cy, r); static, so made once per arena and camera height."""
+    tall = [o for o in layout.obstacles if o.height > lens_z]
+    edges = []
+    for o in tall:
+        if isinstance(o, Rect):
+            q = o.polygon()
+            for i in range(4):
+                (ax, ay), (bx, by) = q[i], q[(i + 1) % 4]
+                edges.append((float(ax), float(ay), float(bx - ax), float(by - ay),
+                              min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)))
+    return tuple(edges), tuple((o.cx, o.cy, o.radius) for o in tall if isinstance(o, Circle))
 
 
 def _disc_test(px: float, py: float, r: float):

@@ -83,19 +83,12 @@ class KinematicPerson:
     def __init__(self, cfg):
         self.cfg = cfg
         self.column = person_column(cfg)
-        self._motion = MotionModel(cfg)
-
-    def update(self, t: float, robot_xy) -> None:
-        self._motion.advance(t, robot_xy)
+        self.motion = MotionModel(cfg)
 
     @property
     def state(self):
         """The MotionState of the last update."""
-        return self._motion.state
-
-    def xy(self) -> tuple[float, float]:
-        s = self._motion.state
-        return s.x, s.y
+        return self.motion.state
 
 
 class KinematicWorld:
@@ -115,9 +108,13 @@ class KinematicWorld:
         self._steps = 0
         self._prisms = self.robot.geometry.prisms
         self._bound = self.robot.geometry.bound
-        self._obstacles = [(*_obstacle_shape(o), _prisms_for_column(self._prisms, o.height))
-                           for o in self.layout.obstacles]
+        self._motions = [p.motion for p in self.people]
+        # broad phase of touching: (index, motion, column, squared reach (m^2) of its centre from base_link)
+        self._bodies = [(i, p.motion, p.column, (self._bound + p.column.radius) ** 2)
+                        for i, p in enumerate(self.people)]
+        self._obstacles = _obstacle_table(self.layout, self._prisms)
         self._near: list = []
+        self._nearest = math.inf  # smallest distance in _near (m)
         self._near_at = (math.inf, math.inf)
         self._obstacle_contact = False
         self.update_people()
@@ -133,36 +130,36 @@ class KinematicWorld:
         dt = n * self.timestep
         robot = self.robot
         end = robot.pose_after(dt)
-        contact = self._hits_obstacle(robot.base_pose_of(end))
+        base = robot.base_pose_of(end)
+        contact = self._hits_obstacle(base)
         # a base that already overlaps an obstacle (a start pose too close) may move out
         share = 1.0
         if contact and not self._hits_obstacle(robot.base_pose()):
             share = self._free_share(dt)
             end = robot.pose_after(share * dt)
-        robot.move(dt, end, share)
+            base = robot.base_pose_of(end)
+        robot.move(dt, end, share, base)
         self._obstacle_contact = contact
         self._steps += n
 
     def update_people(self) -> None:
         """Move every person to its scripted pose at the current time."""
         x, y, _ = self.robot.base_pose()
-        robot_xy = (x, y)
         t = self.time
-        for person in self.people:
-            person.update(t, robot_xy)
+        for motion in self._motions:
+            motion.integrate(t, x, y)
 
     def touching(self) -> tuple[set[int], bool]:
         """(indices of the people touching the robot, whether it touched a wall or
         furniture during the last step)."""
         x, y, yaw = self.robot.base_pose()
-        c, s = math.cos(yaw), math.sin(yaw)
         people = set()
-        for index, person in enumerate(self.people):
-            px, py = person.xy()
+        for index, motion, column, reach2 in self._bodies:
+            px, py = motion.position
             dx, dy = px - x, py - y
-            column = person.column
-            if dx * dx + dy * dy >= (self._bound + column.radius) ** 2:
+            if dx * dx + dy * dy >= reach2:
                 continue
+            c, s = math.cos(yaw), math.sin(yaw)
             lx, ly = c * dx + s * dy, -s * dx + c * dy
             if any(prism_touches_column(p, lx, ly, column) for p in self._prisms):
                 people.add(index)
@@ -171,16 +168,17 @@ class KinematicWorld:
     def target_in_base(self) -> tuple[np.ndarray, np.ndarray]:
         """The target's true (2,) position (m) and (2,) velocity (m/s) in base_link now."""
         x, y, yaw = self.robot.base_pose()
-        state = self.people[self.target_index].state
+        motion = self._motions[self.target_index]
+        (px, py), (vx, vy) = motion.position, motion.velocity
         c, s = math.cos(yaw), math.sin(yaw)
-        dx, dy = state.x - x, state.y - y
+        dx, dy = px - x, py - y
         return (np.array([c * dx + s * dy, -s * dx + c * dy]),
-                np.array([c * state.vx + s * state.vy, -s * state.vx + c * state.vy]))
+                np.array([c * vx + s * vy, -s * vx + c * vy]))
 
     def people_xy(self) -> list[tuple[float, float]]:
         """World positions (x, y) of the people (m), P of them (indexable like World's
         (P, 2) array)."""
-        return [p.xy() for p in self.people]
+        return [m.position for m in self._motions]
 
     # ---- obstacles ----
 
@@ -189,13 +187,13 @@ class KinematicWorld:
         moved = math.hypot(x - self._near_at[0], y - self._near_at[1])
         if moved > NEAR_REFRESH:
             self._near_at, moved = (x, y), 0.0
-            here = np.array([x, y])
             reach = self._bound + 2 * NEAR_REFRESH
-            self._near = [(src.distance(here), *o) for o, src in zip(self._obstacles, self.layout.obstacles)]
+            self._near = [(_obstacle_distance(o[0], o[1], x, y), *o) for o in self._obstacles]
             self._near = [o for o in self._near if o[0] < reach]
-        near = [o for o in self._near if o[0] - moved < self._bound]  # the others are out of reach
-        if not near:
+            self._nearest = min((o[0] for o in self._near), default=math.inf)
+        if self._nearest - moved >= self._bound:  # every obstacle is out of reach
             return False
+        near = [o for o in self._near if o[0] - moved < self._bound]  # the others are out of reach
         c, s = math.cos(yaw), math.sin(yaw)
         for _, kind, shape, prisms in near:
             for p in prisms:
@@ -226,12 +224,29 @@ class KinematicWorld:
         return free
 
 
+@functools.lru_cache(maxsize=16)
+def _obstacle_table(layout: ArenaLayout, prisms: tuple) -> tuple:
+    """Per obstacle of ``layout``: (kind, shape, the robot ``prisms`` to test against it);
+    static, so made once per arena and robot."""
+    return tuple((*_obstacle_shape(o), _prisms_for_column(prisms, o.height)) for o in layout.obstacles)
+
+
 def _obstacle_shape(obstacle: Rect | Circle):
     """("box", (cx, cy, hx, hy, cos, sin)) or ("disc", (cx, cy, r))."""
     if isinstance(obstacle, Rect):
         return "box", (obstacle.cx, obstacle.cy, obstacle.hx, obstacle.hy, math.cos(obstacle.yaw),
                        math.sin(obstacle.yaw))
     return "disc", (obstacle.cx, obstacle.cy, obstacle.radius)
+
+
+def _obstacle_distance(kind: str, shape: tuple, x: float, y: float) -> float:
+    """Distance (m) from (x, y) (world) to an obstacle of ``_obstacle_shape``."""
+    if kind == "box":
+        cx, cy, hx, hy, c, s = shape
+        dx, dy = x - cx, y - cy
+        return box_point_distance(c * dx + s * dy, -s * dx + c * dy, hx, hy)
+    cx, cy, radius = shape
+    return max(0.0, math.hypot(x - cx, y - cy) - radius)
 
 
 def _prisms_for_column(prisms, top: float) -> tuple:

@@ -1,17 +1,21 @@
 """The kinematic world (sim.kinematic) against the MuJoCo world, and its 2-D geometry:
 same commands and scenario -> the same robot path within a few cm, the same people;
 walls stop it where they stop the simulated Dingo; the visibility test's field of view,
-range and occlusion."""
+range and occlusion; seeded state episodes bit for bit as recorded in tests/sim/data."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from mpf.camera import CameraModel
+from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from mpf.types import Pose2D
 from sim.gym.env import PersonFollowingEnv
+from sim.gym.observations import StateNoise
+from sim.gym.reward import TERMS
 from sim.kinematic import KinematicWorld
 from sim.kinematic.robot import robot_geometry
 from sim.kinematic.visibility import TargetVisibility
@@ -119,3 +123,81 @@ def test_occlusion_by_people_and_walls_and_the_range_limit(tmp_path):
     assert not visibility.in_view(robot, [behind, (-3.0, 0.0)])
     far = _visibility(_world(tmp_path, [scenes.person("tina", 3.0, 0.0, body="cylinder")]))
     assert far.in_view(robot, [(far.range - 0.1, 0.0)]) and not far.in_view(robot, [(far.range + 0.1, 0.0)])
+
+
+# ---- regression: the kinematic state episodes are the same as when the fixture was made ----
+
+FIXTURE = Path(__file__).parent / "data" / "kinematic_episodes.npz"
+"""Seeded 300-step episodes recorded from the code before its speed-up (write_fixture)."""
+EPISODES = (("default", 0, "follow"), ("default", 4, "weave"), ("room_lookalike", 1, "weave"))
+"""(scenario, seed, drive) of the recorded episodes."""
+EPISODE_STEPS = 300
+NOISE = StateNoise(position_std=0.03, velocity_std=0.05, dropout=0.1, hide_out_of_view=True)
+
+
+def _row(obs: dict, info: dict, world: KinematicWorld, reward: float = 0.0, done=(False, False)) -> list[float]:
+    """One step as floats: reward, done flags, reward terms, observation, info, true robot
+    state and the people's positions."""
+    terms = info.get("reward_terms", dict.fromkeys(TERMS, 0.0))
+    pose, v, w = world.robot.ground_truth()
+    return [reward, *done, *(terms[t] for t in TERMS), *obs["target"], obs["has_target"], *obs["odometry"],
+            info["time"], info.get("distance", 0.0), info.get("bearing", 0.0), info["target_in_view"],
+            info.get("lost_seconds", 0.0), info.get("touched_person", False), info.get("touched_obstacle", False),
+            pose.x, pose.y, pose.yaw, v, w, *np.ravel(world.people_xy())]
+
+
+def _weave(k: int) -> np.ndarray:
+    """Command of step k (15 Hz): fast swerves that reach the walls and furniture, with stops."""
+    t = k / 15
+    if k % 70 >= 60:
+        return np.zeros(2, np.float32)
+    return np.array([1.0 + 0.3 * math.sin(0.9 * t), 1.4 * math.sin(0.45 * t)], np.float32)
+
+
+def _episode(scenario: str, seed: int, drive: str, actions: np.ndarray | None = None):
+    """(actions (N, 2) float32, rows (N + 1, C) float64) of one episode of the state env on
+    the kinematic world; ``actions`` replays a recorded drive (else the follow or weave
+    drive chooses them)."""
+    env = PersonFollowingEnv(scenario, obs_mode="state", noise=NOISE, lost_limit=math.inf)
+    obs, info = env.reset(seed=seed)
+    controller = FollowController(FollowConfig(distance=env.world.scenario.follow.distance))
+    rows, chosen = [_row(obs, info, env.world)], []
+    for k in range(EPISODE_STEPS):
+        if actions is not None:
+            action = actions[k]
+        elif drive == "weave":
+            action = _weave(k)
+        else:
+            target = (TargetInBase(info["time"], obs["target"][:2].astype(float), obs["target"][2:].astype(float))
+                      if obs["has_target"] else None)
+            command = controller.step(info["time"], target)
+            action = np.array([command.v, command.w], np.float32)
+        chosen.append(action)
+        obs, reward, terminated, truncated, info = env.step(action)
+        rows.append(_row(obs, info, env.world, reward, (terminated, truncated)))
+    env.close()
+    return np.array(chosen, np.float32), np.array(rows, np.float64)
+
+
+def write_fixture() -> None:
+    """Record EPISODES into FIXTURE: ``python -m tests.sim.test_kinematic``. Only for a
+    deliberate change of behaviour; a speed-up must leave the fixture as it is."""
+    arrays = {}
+    for scenario, seed, drive in EPISODES:
+        actions, rows = _episode(scenario, seed, drive)
+        arrays[f"{scenario}_{seed}_actions"], arrays[f"{scenario}_{seed}_rows"] = actions, rows
+    FIXTURE.parent.mkdir(exist_ok=True)
+    np.savez_compressed(FIXTURE, **arrays)
+
+
+@pytest.mark.parametrize("scenario, seed, drive", EPISODES)
+def test_seeded_episode_matches_the_recorded_one(scenario, seed, drive):
+    recorded = np.load(FIXTURE)
+    _, rows = _episode(scenario, seed, drive, recorded[f"{scenario}_{seed}_actions"])
+    expected = recorded[f"{scenario}_{seed}_rows"]
+    np.testing.assert_array_equal(rows, expected)
+    assert rows.tobytes() == expected.tobytes()  # bit for bit, the signs of zeros included
+
+
+if __name__ == "__main__":
+    write_fixture()
