@@ -8,7 +8,7 @@ import numpy as np
 
 from mpf.camera import CameraModel
 from mpf.tracker.geometry import odom_to_base, rotation2d
-from sim.arenas import ArenaLayout, build_arena
+from sim.arenas import ArenaLayout, build_arena, light_scale_at, set_light_scale
 from sim.base_controller import DingoBase
 from sim.camera import CAMERA_NAME, add_camera
 from sim.groundtruth import CameraPose
@@ -78,6 +78,7 @@ class World:
         self._is_obstacle = np.array([self.model.geom(g).name.startswith("arena/")
                                       and self.model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE
                                       for g in range(self.model.ngeom)])
+        self._light_scale = 1.0
         self.update_people()
 
     @property
@@ -85,11 +86,21 @@ class World:
         return float(self.data.time)
 
     def update_people(self) -> None:
-        """Move every person to its scripted pose at the current sim time."""
+        """Move every person to its scripted pose at the current sim time, and set the
+        arena lights to their scheduled level (``arena.lighting.changes``)."""
         pose, _, _ = self.robot.ground_truth()
         robot_xy = np.array([pose.x, pose.y])
         for person in self.people:
             person.update(self.time, robot_xy)
+        scale = light_scale_at(self.scenario.arena.lighting.changes, self.time)
+        if scale != self._light_scale:
+            set_light_scale(self.model, self.layout, scale)
+            self._light_scale = scale
+
+    @property
+    def light_scale(self) -> float:
+        """Current light level relative to the arena's base lighting."""
+        return self._light_scale
 
     def step(self, n: int) -> None:
         """Advance physics by ``n`` timesteps (people keep their last pose meanwhile)."""

@@ -117,6 +117,19 @@ class LabCorridorParams:
 
 
 @dataclass(frozen=True)
+class LightChange:
+    """A timed change of the light intensity: from ``at`` on, the level moves linearly
+    over ``ramp`` seconds from its current value to ``scale``."""
+
+    at: float | Uniform = field(metadata=dict(doc="episode time the change starts", unit="s",
+                                              range=(0.0, None)))
+    scale: float | Uniform = field(metadata=dict(
+        doc="light intensity reached, relative to the arena's base lighting", range=(0.0, 3.0)))
+    ramp: float | Uniform = field(default=0.0, metadata=dict(
+        doc="duration of the linear ramp (0 = a step)", unit="s", range=(0.0, 600.0)))
+
+
+@dataclass(frozen=True)
 class LightingConfig:
     """Ceiling (or sun) lights and ambient light of the arena."""
 
@@ -127,6 +140,8 @@ class LightingConfig:
     diffuse: float = field(default=0.5, metadata=dict(doc="nominal diffuse level of each light",
                                                        range=(0.0, 1.0)))
     shadows: bool = field(default=False, metadata=dict(doc="lights cast shadows (slower rendering)"))
+    changes: tuple[LightChange, ...] = field(default=(), metadata=dict(
+        doc="timed intensity changes {at: s, scale: factor, ramp: s}, applied in time order"))
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ arena:
   corridor:
     pillars: [[2.5, 0.57], [13.0, -0.8]]
     pillar_radius: 0.15
+  lighting: {intensity: {uniform: [0.9, 1.1]}}
 robot:
   start: {x: 0.0, y: -0.3, yaw: 0.0}
 follow:
