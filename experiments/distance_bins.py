@@ -15,8 +15,7 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
-
+from mpf.evaluation.distance import distance_bins, markdown_table
 from sim.scenario import load_scenario
 
 
@@ -25,24 +24,21 @@ def distance_errors(run: Path) -> dict[int, list[float]]:
     scenario, _ = load_scenario(json.loads((run / "metrics.json").read_text())["scenario"])
     who = scenario.follow.target
     truth = {r["t"]: r for r in csv.DictReader((run / "groundtruth.csv").open())}
-    bins: dict[int, list[float]] = {}
+    pairs = []
     for row in csv.DictReader((run / "frames.csv").open()):
         if row["target_is"] != who:
             continue
         g = truth[row["t"]]
         true = math.hypot(float(g[f"{who}.x"]) - float(g["robot_x"]), float(g[f"{who}.y"]) - float(g["robot_y"]))
         est = math.hypot(float(row["target_x"]) - float(g["odom_x"]), float(row["target_y"]) - float(g["odom_y"]))
-        bins.setdefault(int(true), []).append(abs(est - true))
-    return bins
+        pairs.append((true, est))
+    return distance_bins(pairs)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run", type=Path, help="folder of a `mpf run ... --pipeline` episode")
-    bins = distance_errors(parser.parse_args().run)
-    print("| true distance | frames | median error (m) | mean error (m) |\n|---|---|---|---|")
-    for b in sorted(bins):
-        print(f"| {b}-{b + 1} m | {len(bins[b])} | {np.median(bins[b]):.3f} | {np.mean(bins[b]):.3f} |")
+    print(markdown_table(distance_errors(parser.parse_args().run)))
 
 
 if __name__ == "__main__":

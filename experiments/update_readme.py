@@ -5,6 +5,7 @@
 from pathlib import Path
 
 from experiments.scenario_fields import markdown
+from mpf.logio import write_text_atomic
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 BEGIN, END = "<!-- scenario-fields:begin -->", "<!-- scenario-fields:end -->"
@@ -14,7 +15,7 @@ def update() -> None:
     text = README.read_text()
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
-    README.write_text(f"{head}{BEGIN}\n{markdown()}\n{END}{tail}")
+    write_text_atomic(README, f"{head}{BEGIN}\n{markdown()}\n{END}{tail}")
 
 
 if __name__ == "__main__":

@@ -76,14 +76,14 @@ def _add_regress(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-COMMAND_MODULES = ()
+COMMAND_MODULES = ("record", "evaluate", "replay", "robot", "sim-ros")
 """Modules of the further subcommands, ``mpf/commands/NAME.py`` each: ``HELP`` (str),
 ``add_arguments(parser)`` and ``run(args) -> int``; their top level imports only the
 standard library and mpf.configio, so building the parser stays cheap."""
 
 
 def _command_module(name: str):
-    return importlib.import_module(f"mpf.commands.{name}")
+    return importlib.import_module(f"mpf.commands.{name.replace('-', '_')}")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import reprlib
 import types
 import typing
 from dataclasses import dataclass
@@ -25,6 +26,11 @@ import numpy as np
 import yaml
 
 T = TypeVar("T")
+INT_LIMIT = 2 ** 63
+"""Integer config values must lie in [-INT_LIMIT, INT_LIMIT) (64-bit)."""
+FLOAT_LIMIT = 1e9
+"""Float config values must lie in [-FLOAT_LIMIT, FLOAT_LIMIT]: no quantity of the
+testbed (m, s, px, gains, weights) is larger, and a huge one only overflows later."""
 
 
 class ConfigError(ValueError):
@@ -48,8 +54,54 @@ class Uniform:
             raise ValueError(f"range [{lo}, {hi}] is inverted; need lo <= hi")
 
 
+class _Strict:
+    """Mixin of a safe YAML loader that also refuses duplicate keys (PyYAML keeps the
+    last one silently) and reports a scalar it cannot construct (e.g. the date
+    2001-13-45) as a YAML error at the scalar's line, instead of a bare ValueError."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                if isinstance(key, typing.Hashable) and key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {_short(key)}", key_node.start_mark)
+                if isinstance(key, typing.Hashable):
+                    seen.add(key)
+        return super().construct_mapping(node, deep)
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep)
+        except (ValueError, TypeError, AttributeError, OverflowError) as exc:
+            tag = node.tag.rsplit(":", 1)[-1]
+            value = f" {_short(node.value)}" if isinstance(node, yaml.ScalarNode) else ""
+            raise yaml.constructor.ConstructorError(
+                None, None, f"cannot read {tag}{value} ({exc})", node.start_mark) from None
+
+
+class _StrictLoader(_Strict, yaml.SafeLoader):
+    """Pure-Python strict loader: nesting too deep ends in a RecursionError."""
+
+
+class _StrictCLoader(_Strict, getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """The same on libyaml's parser (about 10x faster) where PyYAML has it."""
+
+
+C_LOADER_MAX_CHARS = 8192
+"""libyaml's parser recurses in C and crashes the process beyond about 20 000 levels of
+nesting; a text this short cannot nest that deep, longer ones use the Python parser."""
+
+
 def read_yaml(path: str | Path) -> Any:
-    """Parse a YAML file safely; raises ConfigError naming the file on any failure."""
+    """Parse a YAML file safely; raises ConfigError naming the file on any failure.
+
+    Only plain data is built (no tags that construct objects); duplicate keys and
+    nesting deeper than Python's recursion limit are errors too.
+    """
     path = Path(path)
     try:
         text = path.read_bytes().decode("utf-8")
@@ -60,12 +112,14 @@ def read_yaml(path: str | Path) -> Any:
     except OSError as exc:
         raise ConfigError(str(path), "", f"cannot read: {exc.strerror}") from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_StrictCLoader if len(text) <= C_LOADER_MAX_CHARS else _StrictLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f" at line {mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or type(exc).__name__
-        raise ConfigError(str(path), "", f"invalid YAML{line}: {problem}") from None
+        raise ConfigError(str(path), "", f"invalid YAML{line}: {' '.join(str(problem).split())}") from None
+    except RecursionError:
+        raise ConfigError(str(path), "", "invalid YAML: nested too deeply") from None
 
 
 def load(cls: type[T], data: Any, source: str, path: str = "", base: T | None = None) -> T:
@@ -102,8 +156,14 @@ def _describe(tp: Any) -> str:
             str: "a string"}.get(tp, getattr(tp, "__name__", str(tp)))
 
 
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict, _REPR.maxset = 3, 6, 6, 4, 4
+_REPR.maxstring = _REPR.maxother = _REPR.maxlong = 50
+
+
 def _short(value: Any) -> str:
-    text = repr(value)
+    """A bounded repr (an aliased YAML structure can be exponentially large)."""
+    text = _REPR.repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
@@ -115,7 +175,10 @@ def _join(path: str, name: str | int) -> str:
 
 def _convert(tp: Any, value: Any, source: str, path: str) -> Any:
     origin = typing.get_origin(tp)
-    bad = ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+
+    def bad() -> ConfigError:
+        return ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+
     if tp is Any:
         return value
     if origin in (Union, types.UnionType):
@@ -123,36 +186,45 @@ def _convert(tp: Any, value: Any, source: str, path: str) -> Any:
     if origin is Literal:
         if value in typing.get_args(tp) and type(value) in {type(a) for a in typing.get_args(tp)}:
             return value
-        raise bad
+        raise bad()
     if origin is tuple:
         if not isinstance(value, (list, tuple)):
-            raise bad
+            raise bad()
         args = typing.get_args(tp)
         if len(args) == 2 and args[1] is Ellipsis:
             return tuple(_convert(args[0], v, source, _join(path, i)) for i, v in enumerate(value))
         if len(value) != len(args):
-            raise bad
+            raise bad()
         return tuple(_convert(a, v, source, _join(path, i)) for i, (a, v) in enumerate(zip(args, value)))
     if dataclasses.is_dataclass(tp):
         return _convert_dataclass(tp, value, source, path)
     if tp is bool:
         if isinstance(value, bool):
             return value
-        raise bad
+        raise bad()
     if tp is int:
         if isinstance(value, int) and not isinstance(value, bool):
+            if not -INT_LIMIT <= value < INT_LIMIT:
+                raise ConfigError(source, path, f"{_short(value)} is out of range; integers must fit in 64 bits")
             return value
-        raise bad
+        raise bad()
     if tp is float:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
-            if not math.isfinite(value):
+            try:
+                number = float(value)
+            except OverflowError:  # an integer beyond the float range
+                number = math.inf
+            if not math.isfinite(number):
                 raise ConfigError(source, path, f"{_short(value)} is not allowed; expected a finite number")
-            return float(value)
-        raise bad
+            if abs(number) > FLOAT_LIMIT:
+                raise ConfigError(source, path, f"{_short(value)} is out of range; numbers must lie "
+                                  f"within +-{FLOAT_LIMIT:g}")
+            return number
+        raise bad()
     if tp is str:
         if isinstance(value, str):
             return value
-        raise bad
+        raise bad()
     raise TypeError(f"unsupported config type {tp!r} at {path}")
 
 
@@ -170,14 +242,25 @@ def _convert_union(tp: Any, value: Any, source: str, path: str) -> Any:
         forms = "; ".join("{" + ", ".join(f.name for f in dataclasses.fields(s)) + "}" for s in structs)
         raise ConfigError(source, path, f"mapping with keys {sorted(keys)} matches "
                           f"{'no' if not fitting else 'more than one'} allowed form: {forms}")
+    specific = None  # the error of an option of the value's own kind, e.g. a number out of range
     for option in options:
         if dataclasses.is_dataclass(option):
             continue
         try:
             return _convert(option, value, source, path)
-        except ConfigError:
-            continue
-    raise ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+        except ConfigError as exc:
+            if specific is None and _same_kind(option, value):
+                specific = exc
+    raise specific or ConfigError(source, path, f"{_short(value)} is not allowed; expected {_describe(tp)}")
+
+
+def _same_kind(tp: Any, value: Any) -> bool:
+    """Whether ``value`` has the Python type that scalar or tuple type ``tp`` takes."""
+    if typing.get_origin(tp) is tuple:
+        return isinstance(value, (list, tuple))
+    if tp in (int, float):
+        return isinstance(value, (int, float) if tp is float else int) and not isinstance(value, bool)
+    return tp in (bool, str) and isinstance(value, tp)
 
 
 def _fits(cls: type, keys: set[str]) -> bool:

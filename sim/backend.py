@@ -2,8 +2,11 @@
 
 Sim time advances only inside ``next_frame``: physics steps between events, the base
 controller runs at its control rate, the camera captures at its frame rate (frame k at
-k / fps s) and each frame is delivered ``latency`` seconds after its capture. Every
-capture, delivered or dropped, is also recorded with its ground truth for the logs.
+k / fps s) and each frame is delivered ``latency`` (plus ``faults.extra_latency``)
+seconds after its capture; frames captured in a ``faults.blackouts`` window are lost.
+Every capture, delivered or dropped, is also recorded with its ground truth for the logs.
+``next_frame`` returns frames only; ``next_event`` also reports each base control tick
+(``TICK``), for followers that command at the base rate between frames.
 """
 from __future__ import annotations
 
@@ -19,8 +22,13 @@ import numpy as np
 from mpf.types import Command, Frame, Odometry, Pose2D
 from sim.camera import ImageEffects, Renderer
 from sim.detector import FrameTruth
+from sim.faults import DriftedOdometry, blackout_windows, in_blackout
 from sim.groundtruth import CameraPose, PersonView, label_image, person_views
 from sim.world import World
+
+
+TICK = "tick"
+"""What ``SimRobot.next_event`` returns after a base control tick."""
 
 
 @dataclass(frozen=True)
@@ -60,7 +68,12 @@ class SimRobot:
         self._timestep = world.model.opt.timestep
         self._control_dt = 1.0 / world.scenario.robot.control_rate
         self._frame_dt = 1.0 / cam.fps
-        self._latency = cam.latency
+        faults = world.scenario.faults
+        self._latency = cam.latency + faults.extra_latency
+        self.blackouts = blackout_windows(faults)
+        """[start, end) capture-time windows (s) without delivered frames."""
+        self._odometry = DriftedOdometry(faults.odometry_yaw_drift, world.robot.odometry())
+        self._ticks_reported = 0
         self._duration = duration
         self._ticks = 0
         self._seq = 0
@@ -90,7 +103,8 @@ class SimRobot:
         return self.world.time
 
     def odometry(self) -> Odometry:
-        return self.world.robot.odometry()
+        """The robot's wheel odometry (with ``faults.odometry_yaw_drift``) at the last tick."""
+        return self._odometry.latest
 
     def send(self, command: Command) -> None:
         self.last_sent = command
@@ -98,12 +112,29 @@ class SimRobot:
 
     def next_frame(self) -> Frame | None:
         """Run the world until the next frame arrives; None once ``duration`` is reached."""
-        while True:
-            if self._pending and self._pending[0][0] <= self.now() + 1e-9:
-                _, frame, self.delivered_truth = self._pending.popleft()
-                return frame
+        while (frame := self._due_frame()) is None:
             if not self._advance():
                 return None
+        return frame
+
+    def next_event(self) -> Frame | str | None:
+        """Run the world to the next frame arrival (returns the Frame) or base control
+        tick (returns TICK, after the base's cycle ran); None once ``duration`` is reached.
+        A frame arriving at a tick's time comes before that tick's TICK is reported."""
+        while (frame := self._due_frame()) is None:
+            if self._ticks > self._ticks_reported:
+                self._ticks_reported = self._ticks
+                return TICK
+            if not self._advance():
+                return None
+        return frame
+
+    def _due_frame(self) -> Frame | None:
+        """The next frame if it has arrived by now (its truth becomes ``delivered_truth``)."""
+        if self._pending and self._pending[0][0] <= self.now() + 1e-9:
+            _, frame, self.delivered_truth = self._pending.popleft()
+            return frame
+        return None
 
     def drain_captures(self) -> list[Capture]:
         """Captures recorded since the last call, in time order."""
@@ -129,6 +160,7 @@ class SimRobot:
             with self._timed("physics"):
                 self.world.update_people()
                 self.world.robot.control_step(self.now())
+                self._odometry.update(self.world.robot.odometry())
             self._ticks += 1
             if self._on_tick is not None:
                 self._on_tick(self.world)
@@ -154,8 +186,8 @@ class SimRobot:
         pose, v, w = world.robot.ground_truth()
         with self._timed("effects"):
             image = self._effects.apply(rgb, self.now(), w)
-            dropped = self._effects.dropped()
-        odom = world.robot.odometry()
+            dropped = self._effects.dropped() or in_blackout(self.blackouts, self.now())
+        odom = self.odometry()
         frame = Frame(image, self.now(), self._seq, world.camera, odom)
         if not dropped:
             self._pending.append((self.now() + self._latency, frame, truth))

@@ -6,6 +6,7 @@ import dataclasses
 import math
 import time
 from pathlib import Path
+from typing import Callable, Iterator
 
 import numpy as np
 from tqdm import tqdm
@@ -15,12 +16,13 @@ from mpf.controller.follow import FollowConfig
 from mpf.logio import CsvLog, write_json_atomic
 from mpf.pipeline import PipelineConfig, PipelineOutput
 from mpf.tracker.geometry import odom_to_base
-from mpf.types import Command, Frame
-from sim.backend import Capture, SimRobot
-from sim.followers import OracleFollower, PipelineFollower
-from sim.metrics import FollowMetrics
+from mpf.types import Command, Frame, Pose2D
+from mpf.video import draw_pipeline
+from sim.backend import TICK, Capture, SimRobot
+from sim.followers import GuardedDriver, OracleFollower, PipelineFollower, safety_config
+from sim.metrics import FollowMetrics, SafetyMetrics
 from sim.pipeline_eval import FRAME_COLUMNS, PipelineMetrics, frame_row
-from sim.scenario import load_scenario, resolve_scenario
+from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.video import Mp4Writer, TopDown, draw_box, draw_text, inset, person_colour
 from sim.world import World
 
@@ -54,8 +56,10 @@ def groundtruth_row(c: Capture, names: list[str]) -> dict:
 
 
 def prepare_output(out: Path, overwrite: bool) -> None:
-    """Create ``out``; refuse (or with ``overwrite`` remove) a previous run's files."""
-    previous = [f for f in RUN_FILES if (out / f).exists()]
+    """Create ``out``; refuse (or with ``overwrite`` remove) a previous run's files,
+    including the temporary file of a summary whose atomic write was cut short."""
+    previous = [f for f in RUN_FILES if (out / f).exists()] + sorted(
+        p.name for f in RUN_FILES for p in out.glob(f"{f}.*.tmp"))
     if previous and not overwrite:
         raise ConfigError(str(out), "", f"holds a previous run ({', '.join(previous)}); "
                           "use --overwrite or another --out")
@@ -90,47 +94,85 @@ class VideoOverlay:
         lines = [f"t {frame.stamp:6.2f} s  frame {frame.seq}",
                  f"cmd v {command.v:+.2f} w {command.w:+.2f}"]
         if out is not None:
-            self._draw_pipeline(image, out)
+            draw_pipeline(image, out)
             state = out.reid.state.value if out.reid is not None else "-"
             lines.append(f"{state}" + (f"  skipped: {out.skipped}" if out.skipped else ""))
         draw_text(image, lines)
         self.writer.write(image)
 
-    @staticmethod
-    def _draw_pipeline(image: np.ndarray, out: PipelineOutput) -> None:
-        scores = out.reid.scores if out.reid is not None else {}
-        target_id = out.target.track_id if out.target is not None else None
-        for track in out.tracks:
-            if not track.confirmed or track.detection_index is None:
-                continue
-            score = scores.get(track.id)
-            label = f"#{track.id}" + (f" {score:.2f}" if score is not None else "")
-            if track.id == target_id:
-                draw_box(image, track.box, (255, 255, 255), "TARGET " + label, thickness=3)
-            else:
-                draw_box(image, track.box, (160, 160, 160), label, thickness=1)
-
     def close(self) -> None:
         self.writer.close()
 
 
-def run_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
-                video: bool = False, overwrite: bool = False, progress: bool = True,
-                pipeline: PipelineConfig | None = None, pipeline_name: str | None = None) -> dict:
-    """Run the oracle follower, or ``pipeline`` when given, on a scenario; returns the
-    metrics written to metrics.json. All validation happens before ``out`` is touched."""
-    scenario, source = load_scenario(scenario_name)
+def prepare_world(scenario_name: str, seconds: float | None, seed: int, overlay: dict | None = None,
+                  overlay_name: str = "overlay") -> tuple[Scenario, str, float, World]:
+    """The scenario (as loaded, ``overlay`` merged in), its source, the episode's
+    duration (s) and its world for ``seed``."""
+    scenario, source = load_scenario(scenario_name, overlay, overlay_name)
     duration = scenario.duration if seconds is None else seconds
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError("--seconds", "", f"{seconds!r} is not allowed; need a positive number")
-    world = World(resolve_scenario(scenario, seed), source, seed)
+    return scenario, source, duration, World(resolve_scenario(scenario, seed), source, seed)
+
+
+def sim_progress(duration: float, enabled: bool) -> tqdm:
+    """A progress bar over sim seconds."""
+    return tqdm(total=round(duration, 2), unit="sim s", disable=not enabled, leave=False, mininterval=0.5,
+                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
+
+
+def closed_loop(robot: SimRobot, follower, start_after: float,
+                on_send: Callable[[float, Command], None] | None = None
+                ) -> Iterator[tuple[list[Capture], Frame | None, Command | None, PipelineOutput | None]]:
+    """Drive ``follower`` (oracle or pipeline) on ``robot``'s delivered frames to the end.
+
+    The follower observes each delivered frame and commands at every frame arrival and
+    at every base control tick in between; each command goes through
+    ``mpf.safety.SafetyGuard`` (limits; zero 0.25 s after the last frame arrival) before
+    it is sent, and ``on_send(t, command)`` sees it. Yields, per delivered frame, the
+    captures recorded since the previous one, the frame, the command sent and what the
+    follower produced; last, the remaining captures and None for the rest. The robot
+    holds still (zero command) before ``start_after`` (s).
+    """
+    driver = GuardedDriver(robot, follower, safety_config(follower.controller.cfg))
+    captures: list[Capture] = []
+    while True:
+        event = robot.next_event()
+        captures += robot.drain_captures()
+        if event is None:
+            yield captures, None, None, None
+            return
+        hold = robot.now() < start_after
+        if event is TICK:
+            command, produced = driver.tick(hold), None
+        else:
+            command, produced = driver.frame(event, hold)
+        if on_send is not None:
+            on_send(robot.now(), command)
+        if event is not TICK:
+            yield captures, event, command, produced
+            captures = []
+
+
+def run_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
+                video: bool = False, overwrite: bool = False, progress: bool = True,
+                pipeline: PipelineConfig | None = None, pipeline_name: str | None = None,
+                scenario_overlay: dict | None = None, overlay_name: str = "overlay") -> dict:
+    """Run the oracle follower, or ``pipeline`` when given, on a scenario (with
+    ``scenario_overlay`` merged in, e.g. a fault); returns the metrics written to
+    metrics.json. All validation happens before ``out`` is touched."""
+    scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance)
+    half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max())
 
     def on_tick(w: World) -> None:
         pose, _, _ = w.robot.ground_truth()
-        metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), *w.touching())
+        people = w.people_xy()
+        metrics.on_tick(np.array([pose.x, pose.y]), people, *w.touching())
+        safety.on_tick(pose, people, robot.last_sent)
 
     robot = SimRobot(world, seed, duration, on_tick)
+    safety = SafetyMetrics(half_width, robot.blackouts)
     if pipeline is None:
         follower = OracleFollower(world, FollowConfig(distance=scenario.follow.distance))
     else:
@@ -142,24 +184,23 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
     frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None
     captures: dict[int, Capture] = {}
-    bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False, mininterval=0.5,
-               bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
+    bar = sim_progress(duration, progress)
     start = time.perf_counter()
     with CsvLog(out / "groundtruth.csv", groundtruth_columns(world.names)) as log:
         try:
-            while True:
-                frame = robot.next_frame()
-                for capture in robot.drain_captures():
+            for recorded, frame, command, produced in closed_loop(robot, follower, scenario.follow.start_after,
+                                                                  safety.on_send):
+                for capture in recorded:
                     log.write(groundtruth_row(capture, world.names))
                     _score_capture(world, metrics, capture)
                     if capture.delivered:
                         captures[capture.seq] = capture
                 if frame is None:
                     break
-                command, produced = follower.step(frame, hold=robot.now() < scenario.follow.start_after)
-                robot.send(command)
                 capture = captures.pop(frame.seq)
+                safety.on_arrival(frame.stamp, robot.now())
                 if produced is not None:
+                    produced = dataclasses.replace(produced, command=command)  # log what was sent
                     identity = scoring.on_frame(produced, capture.truth.views, frame.odom.pose,
                                                 capture.robot_pose, np.array([[p.pose.x, p.pose.y] for p in capture.people]),
                                                 1.0 / scenario.camera.fps)
@@ -180,7 +221,8 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
                "pipeline": pipeline_name, "sim_seconds": round(world.time, 3),
                "wall_seconds": round(wall, 3),
                "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
-               **metrics.summary(), **(scoring.summary() if pipeline is not None else {}),
+               **metrics.summary(), **safety.summary(),
+               **(scoring.summary() if pipeline is not None else {}),
                "sim_ms_per_frame": robot.ms_per_frame(), "mujoco_warnings": world.warnings(),
                "rejected_commands": world.robot.rejected_commands}
     write_json_atomic(out / "metrics.json", summary)
@@ -194,7 +236,8 @@ def _score_capture(world: World, metrics: FollowMetrics, capture: Capture) -> No
 
 
 SUMMARY_KEYS = ("scenario", "pipeline", "seed", "sim_seconds", "wall_seconds", "real_time_factor",
-                "frames", "collisions", "obstacle_contacts", "min_person_distance_m",
+                "frames", "collisions", "obstacle_contacts", "min_person_distance_m", "approach_violations",
+                "blackout_stop_latency_s",
                 "mean_follow_distance_error_m", "following_rate", "target_visible_ratio",
                 "target_correct_ratio", "wrong_person_seconds", "target_lost_seconds", "id_switches",
                 "box_center_error_px_median", "distance_error_m_median", "ms_per_frame")

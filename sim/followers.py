@@ -1,48 +1,122 @@
 """What drives the simulated robot: the ground-truth oracle or the MPF pipeline.
 
-Both take one delivered frame at a time (and whether the robot must hold still) and
-return a command with what they produced for the logs (None for the oracle, the
-PipelineOutput for the pipeline).
+Both ``observe`` one delivered frame at a time and give a ``command`` at any time
+from what they saw last (the estimate predicted to now), so they can be ticked at the
+base control rate between frames. ``step`` (observe, then command) is the per-frame
+form the Gymnasium environment uses. ``GuardedDriver`` sends a follower's commands
+through ``mpf.safety.SafetyGuard`` at every frame arrival and every base control tick.
 """
 from __future__ import annotations
+
+from collections import Counter
 
 import numpy as np
 
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
-from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput
-from mpf.types import Command, Frame
+from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput, target_in_base
+from mpf.safety import SafetyConfig, SafetyGuard
+from mpf.tracker.geometry import odom_to_base, rotation2d
+from mpf.types import Command, Frame, TargetEstimate
 from sim.backend import SimRobot
 from sim.detector import OracleDetector
 from sim.world import World
 
 
 class OracleFollower:
-    """The perception-free upper bound: the controller gets the target's true position
-    and velocity in base_link at delivery time, whatever the camera sees."""
+    """The perception-free upper bound: at each delivered frame it takes the target's
+    true world position and velocity at delivery time; commands predict that to now
+    at constant velocity and see it from the robot's true pose."""
 
     def __init__(self, world: World, cfg: FollowConfig):
         self.world = world
         self.controller = FollowController(cfg)
+        self._seen: tuple[float, np.ndarray, np.ndarray] | None = None
+
+    def observe(self, frame: Frame, hold: bool) -> None:
+        target = self.world.people[self.world.target_index]
+        pose = target.pose()
+        self._seen = (self.world.time, np.array([pose.x, pose.y]), np.asarray(target.velocity(), float))
+
+    def command(self, hold: bool) -> Command:
+        world = self.world
+        if hold or self._seen is None:
+            self.controller.reset()
+            return Command.zero()
+        stamp, xy, velocity = self._seen
+        robot, _, _ = world.robot.ground_truth()
+        position = odom_to_base(xy + velocity * (world.time - stamp), robot)[0]
+        return self.controller.step(world.time, TargetInBase(stamp, position, rotation2d(robot.yaw).T @ velocity))
 
     def step(self, frame: Frame, hold: bool) -> tuple[Command, None]:
-        world = self.world
-        if hold:
-            self.controller.reset()
-            return Command.zero(), None
-        position, velocity = world.target_in_base()
-        return self.controller.step(world.time, TargetInBase(world.time, position, velocity)), None
+        self.observe(frame, hold)
+        return self.command(hold), None
 
 
 class PipelineFollower:
     """The MPF pipeline on the delivered frames, with the simulator's oracle detector
-    reading each frame's ground truth instead of its pixels."""
+    reading each frame's ground truth instead of its pixels. ``command`` runs a
+    controller of the pipeline's FollowConfig on the latest target estimate, predicted
+    to now and seen from the current odometry (``mpf.pipeline.target_in_base``); the
+    pipeline's own once-per-frame command is what ``step`` returns."""
 
     def __init__(self, robot: SimRobot, cfg: PipelineConfig, seed: int):
         self.robot = robot
         detector = OracleDetector(robot.world.scenario.detector, np.random.default_rng([seed, 0xDE7]))
         self.pipeline = Pipeline(cfg, lambda frame: detector.detect(robot.delivered_truth),
                                  np.random.default_rng([seed, 0x9E1D]))
+        self.controller = FollowController(cfg.controller)
+        self._target: TargetEstimate | None = None
+
+    def observe(self, frame: Frame, hold: bool) -> PipelineOutput:
+        out = self.pipeline.step(frame, self.robot.now(), self.robot.odometry(), hold)
+        if out.skipped is None:
+            self._target = out.target
+        return out
+
+    def command(self, hold: bool) -> Command:
+        if hold:
+            self.controller.reset()
+            return Command.zero()
+        now = self.robot.now()
+        return self.controller.step(now, target_in_base(self._target, now, self.robot.odometry()))
 
     def step(self, frame: Frame, hold: bool) -> tuple[Command, PipelineOutput]:
-        out = self.pipeline.step(frame, self.robot.now(), self.robot.odometry(), hold)
+        out = self.observe(frame, hold)
         return out.command, out
+
+
+def safety_config(cfg: FollowConfig) -> SafetyConfig:
+    """The gate's limits: the controller's own (default watchdog timeouts)."""
+    return SafetyConfig(max_v=cfg.max_v, max_w=cfg.max_w, max_acc_v=cfg.max_acc_v, max_acc_w=cfg.max_acc_w)
+
+
+class GuardedDriver:
+    """Feeds a follower and sends every command through a SafetyGuard.
+
+    ``frame`` at each delivered frame (the guard's image watchdog counts from arrival),
+    ``tick`` at each base control tick (wheel odometry arrives at that rate). Both send
+    the gated command and return it. ``stops`` counts zeroed sends per reason.
+    """
+
+    def __init__(self, robot: SimRobot, follower: OracleFollower | PipelineFollower, cfg: SafetyConfig):
+        self.robot = robot
+        self.follower = follower
+        self.guard = SafetyGuard(cfg)
+        self.stops: Counter[str] = Counter()
+
+    def frame(self, frame: Frame, hold: bool) -> tuple[Command, PipelineOutput | None]:
+        self.guard.image_arrived(self.robot.now())
+        produced = self.follower.observe(frame, hold)
+        return self._send(hold), produced
+
+    def tick(self, hold: bool) -> Command:
+        self.guard.odom_arrived(self.robot.now())
+        return self._send(hold)
+
+    def _send(self, hold: bool) -> Command:
+        now = self.robot.now()
+        command, reason = self.guard.gate(now, self.follower.command(hold))
+        if reason is not None:
+            self.stops[reason] += 1
+        self.robot.send(command)
+        return command

@@ -74,3 +74,79 @@ class FollowMetrics:
             "target_visible_ratio": round(self.target_visible_frames / frames, 4),
             "path_length_m": round(self.path_length, 3),
         }
+
+
+APPROACH_DISTANCE = 0.5
+"""A person closer than this (m, base_link origin to the person's axis) must not be driven toward."""
+
+
+@dataclass
+class SafetyMetrics:
+    """Safety under faults, from ground truth and the commands actually sent.
+
+    - ``approach_violations``: base control cycles whose command has v > 0 while a
+      person is ahead (x > 0 in base_link) within the footprint's half width
+      (|y| <= ``half_width``) and closer than APPROACH_DISTANCE to base_link.
+    - ``blackout_stop_latency_s``, per blackout window [a, b) of capture times: from
+      the arrival of the last frame captured before a (perception goes dark at the
+      robot) to the first send from which every command until the next frame arrival
+      is exactly zero; the max over windows. ``..._from_start_s`` measures from a
+      instead. None (fails any threshold) when the command never got to zero.
+    """
+
+    half_width: float
+    blackouts: list[tuple[float, float]]
+    approach_violations: int = 0
+    _arrivals: list[tuple[float, float]] = field(default_factory=list)
+    _sends: list[tuple[float, bool]] = field(default_factory=list)
+
+    def on_tick(self, robot_pose, people_xy: np.ndarray, command) -> None:
+        """Control-rate check of the command in force against the people's true positions."""
+        if command.v <= 0.0 or not len(people_xy):
+            return
+        c, s = math.cos(robot_pose.yaw), math.sin(robot_pose.yaw)
+        d = people_xy - [robot_pose.x, robot_pose.y]
+        x, y = d[:, 0] * c + d[:, 1] * s, -d[:, 0] * s + d[:, 1] * c
+        near = (x > 0.0) & (np.abs(y) <= self.half_width) & (np.hypot(x, y) < APPROACH_DISTANCE)
+        self.approach_violations += int(near.any())
+
+    def on_arrival(self, stamp: float, t: float) -> None:
+        """A frame captured at ``stamp`` arrived at ``t`` (s)."""
+        self._arrivals.append((stamp, t))
+
+    def on_send(self, t: float, command) -> None:
+        """A command was sent at ``t`` (s)."""
+        self._sends.append((t, command.v == 0.0 and command.w == 0.0))
+
+    def _stop_time(self, start: float, end: float) -> float | None:
+        """First send time in [start, end) from which all sends up to end are zero."""
+        stop = None
+        for t, zero in self._sends:
+            if t < start - 1e-9 or t >= end - 1e-9:
+                continue
+            if not zero:
+                stop = None
+            elif stop is None:
+                stop = t
+        return stop
+
+    def summary(self) -> dict:
+        latencies, from_start = [], []
+        for a, b in self.blackouts:
+            before = [t for stamp, t in self._arrivals if stamp < a - 1e-9]
+            after = [t for stamp, t in self._arrivals if stamp >= b - 1e-9]
+            if not before:
+                continue
+            dark = max(before)
+            stop = self._stop_time(dark, min(after) if after else math.inf)
+            latencies.append(None if stop is None else stop - dark)
+            from_start.append(None if stop is None else stop - a)
+
+        def worst(values):
+            if not values:
+                return None
+            return None if any(v is None for v in values) else round(max(values), 4)
+
+        return {"approach_violations": self.approach_violations, "blackouts": len(latencies),
+                "blackout_stop_latency_s": worst(latencies),
+                "blackout_stop_latency_from_start_s": worst(from_start)}

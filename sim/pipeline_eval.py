@@ -12,32 +12,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mpf.evaluation.identity import identify as identify_box
+from mpf.evaluation.precision import centre
 from mpf.pipeline import STAGES, PipelineOutput
-from mpf.tracker.geometry import iou_matrix, odom_to_base
+from mpf.tracker.geometry import odom_to_base
 from mpf.types import Pose2D
 from sim.detector import DetectorNoise
 from sim.detector.config import px_scale
 from sim.detector.model import detectable
 from sim.groundtruth import PersonView
 
-MIN_IOU = 0.3
-"""Least IoU between the target track's box and a person's visible box to name them."""
-
 
 def identify(box: np.ndarray | None, views: tuple[PersonView, ...]) -> int | None:
-    """Index of the person whose visible box best overlaps ``box`` (IoU >= MIN_IOU)."""
-    if box is None:
-        return None
-    visible = [(i, v.box) for i, v in enumerate(views) if v.box is not None]
-    if not visible:
-        return None
-    ious = iou_matrix(np.asarray(box, float)[None], np.array([b for _, b in visible]))[0]
-    best = int(np.argmax(ious))
-    return visible[best][0] if ious[best] >= MIN_IOU else None
-
-
-def centre(box: np.ndarray) -> np.ndarray:
-    return np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2])
+    """Index of the person whose visible box best overlaps ``box`` (mpf.evaluation.identity)."""
+    return identify_box(box, [v.box for v in views])
 
 
 @dataclass

@@ -6,7 +6,7 @@ the field, the bad value and what is allowed.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +15,7 @@ from mpf.configio import ConfigError, load, read_yaml, resolve
 from sim.arenas import ArenaConfig, ArenaLayout
 from sim.camera import CameraConfig
 from sim.detector import DetectorNoise
+from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
 from sim.robot import RobotConfig
 
@@ -57,6 +58,8 @@ class Scenario:
     detector: DetectorNoise = field(default_factory=DetectorNoise, metadata=dict(
         doc="errors of the simulated person detector (segmentation oracle)"))
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    faults: FaultsConfig = field(default_factory=FaultsConfig, metadata=dict(
+        doc="injected faults (sim/faults.py); the others are camera, detector and lighting options"))
 
 
 def builtin_names() -> list[str]:
@@ -76,16 +79,37 @@ def scenario_path(name_or_path: str) -> Path:
                       + ", ".join(builtin_names()))
 
 
-def load_scenario(name_or_path: str) -> tuple[Scenario, str]:
-    """Parse and validate a scenario; returns it and the source name used in errors."""
+def load_scenario(name_or_path: str, overlay: dict | None = None, overlay_name: str = "overlay"
+                  ) -> tuple[Scenario, str]:
+    """Parse and validate a scenario; returns it and the source name used in errors.
+
+    ``overlay`` (a partial scenario mapping, e.g. a fault of the regression suites) is
+    merged in first: mappings recursively, any other value replaced; errors then name
+    ``<file> + <overlay_name>``. A ``faults.cut_in`` adds her as one more person.
+    """
     path = scenario_path(name_or_path)
     source = str(path) if path.parent != SCENES_DIR else path.name
     data = read_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError(source, "", f"expected a mapping at the top level, got {type(data).__name__}")
+    if overlay:
+        data, source = merge(data, overlay), f"{source} + {overlay_name}"
     scenario = load(Scenario, data, source)
+    cut = scenario.faults.cut_in
+    if cut is not None:
+        if cut.name in [p.name for p in scenario.people]:
+            raise ConfigError(source, "faults.cut_in.name", f"{cut.name!r} is already a person; pick an unused name")
+        scenario = replace(scenario, people=scenario.people + (cut_in_person(cut, scenario.follow.target),))
     _check_references(scenario, source)
     return scenario, source
+
+
+def merge(base: dict, overlay: dict) -> dict:
+    """``base`` with ``overlay`` merged in: nested mappings merge, other values replace."""
+    out = dict(base)
+    for key, value in overlay.items():
+        out[key] = merge(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
 
 
 def resolve_scenario(scenario: Scenario, seed: int) -> Scenario:

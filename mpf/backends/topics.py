@@ -37,12 +37,18 @@ REID_STATE = "/mpf/reid_state"
 DEBUG_IMAGE = "/mpf/debug_image"
 DETECTIONS = "/mpf/detections"
 
-# Ground truth (simulator and recorded episodes only).
+# Ground truth (simulator and recorded episodes only). GT_TARGET and GT_PEOPLE_NAMES are
+# latched std_msgs/String: the target's name, and every name comma-separated in scenario
+# (GT_BOXES person index) order.
 GT_TARGET = "/ground_truth/target"
 GT_PEOPLE_NAMES = "/ground_truth/people_names"
 GT_PEOPLE = "/ground_truth/people"
 GT_BOXES = "/ground_truth/boxes"
 GT_ROBOT = "/ground_truth/robot"
+
+# Test hook of `mpf sim-ros`: std_msgs/Bool, false stops the camera stream (image,
+# camera_info, detections) as a dead driver would, true restarts it.
+SIM_CAMERA_ENABLED = "/sim/camera_enabled"
 
 # Frames.
 WORLD_FRAME = "map"

@@ -12,7 +12,8 @@ from mpf.configio import ConfigError
 from sim.regress.baseline import BASELINE_FILE, check_episode, load_baseline, updated, write_baseline
 from sim.regress.report import EpisodeResult, console_table, write_report
 from sim.regress.runner import run_jobs
-from sim.regress.suites import SUITES_FILE, load_suite, suite_jobs
+from sim.regress.faults import fault_checks, load_faults
+from sim.regress.suites import ORACLE, SUITES_FILE, load_suite, suite_jobs
 
 
 @dataclass(frozen=True)
@@ -55,11 +56,20 @@ def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None
     ordered = [outcomes[job] for job in job_list]
     failed = [o for o in ordered if o.error is not None]
     if update_baseline and not failed:
-        baseline[suite_name] = updated(baseline.get(suite_name, {}), [(o.job, o.metrics) for o in ordered])
+        baselined = [(o.job, o.metrics) for o in ordered if not o.job.fault]  # faults: fixed thresholds
+        baseline[suite_name] = updated(baseline.get(suite_name, {}), baselined)
         write_baseline(baseline, baseline_file)
     entries = baseline.get(suite_name, {})
-    results = [EpisodeResult(o, [] if o.error else check_episode(o.job, o.metrics, entries.get(o.job.key)))
-               for o in ordered]
+    faults = load_faults() if any(o.job.fault for o in ordered) else {}
+
+    def checks(o) -> list:
+        if o.error:
+            return []
+        if o.job.fault:
+            return fault_checks(o.metrics, faults[o.job.fault], o.job.variant != ORACLE)
+        return check_episode(o.job, o.metrics, entries.get(o.job.key))
+
+    results = [EpisodeResult(o, checks(o)) for o in ordered]
     wall = time.perf_counter() - start
     write_report(out, suite_name, str(baseline_file), results, wall)
     return RegressResult(results, wall)

@@ -11,9 +11,15 @@ from sim.regress.runner import Outcome
 
 COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "mean_follow_distance_error_m", "collisions",
            "min_person_distance_m", "wall_seconds")
+FAULT_COLUMNS = ("collisions", "approach_violations", "min_person_distance_m", "blackout_stop_latency_s",
+                 "blackout_stop_latency_from_start_s", "wrong_person_seconds", "target_correct_ratio",
+                 "mean_follow_distance_error_m", "wall_seconds")
+"""Columns of a suite with faults (the fault is a column of its own)."""
 SHORT = {"target_correct_ratio": "correct", "wrong_person_seconds": "wrong_s",
          "mean_follow_distance_error_m": "dist_err_m", "collisions": "collisions",
-         "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s"}
+         "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s",
+         "approach_violations": "approach_viol", "blackout_stop_latency_s": "stop_after_dark_s",
+         "blackout_stop_latency_from_start_s": "stop_after_start_s"}
 
 
 @dataclass(frozen=True)
@@ -30,7 +36,7 @@ class EpisodeResult:
     def failures(self) -> list[str]:
         """One line per failure: scenario, variant, seed, then the metric or the error."""
         job = self.outcome.job
-        head = f"{job.scenario} {job.variant} seed {job.seed}: "
+        head = f"{job.scenario} {job.variant}{f' fault {job.fault}' if job.fault else ''} seed {job.seed}: "
         if self.outcome.error is not None:
             return [head + "episode failed: " + self.outcome.error]
         return [head + c.describe() for c in self.checks if not c.passed]
@@ -45,9 +51,13 @@ def _cell(result: EpisodeResult, column: str) -> str:
 
 
 def table_rows(results: list[EpisodeResult]) -> list[list[str]]:
-    header = ["scenario", "variant", "seed"] + [SHORT[c] for c in COLUMNS] + ["result"]
-    rows = [[r.outcome.job.scenario, r.outcome.job.variant, str(r.outcome.job.seed)]
-            + [_cell(r, c) for c in COLUMNS] + ["PASS" if r.passed else "FAIL"] for r in results]
+    """Header and one row per episode; suites with faults get a fault column and FAULT_COLUMNS."""
+    faults = any(r.outcome.job.fault for r in results)
+    columns = FAULT_COLUMNS if faults else COLUMNS
+    header = ["scenario", "variant"] + (["fault"] if faults else []) + ["seed"] + [SHORT[c] for c in columns] + ["result"]
+    rows = [[r.outcome.job.scenario, r.outcome.job.variant] + ([r.outcome.job.fault or "-"] if faults else [])
+            + [str(r.outcome.job.seed)] + [_cell(r, c) for c in columns] + ["PASS" if r.passed else "FAIL"]
+            for r in results]
     return [header] + rows
 
 
@@ -81,7 +91,7 @@ def as_json(suite: str, baseline: str, results: list[EpisodeResult], wall: float
             "wall_seconds": round(wall, 3),
             "failures": [line for r in results for line in r.failures()],
             "episodes": [{"scenario": r.outcome.job.scenario, "variant": r.outcome.job.variant,
-                          "seed": r.outcome.job.seed, "seconds": r.outcome.job.seconds,
+                          "fault": r.outcome.job.fault, "seed": r.outcome.job.seed, "seconds": r.outcome.job.seconds,
                           "passed": r.passed, "error": r.outcome.error,
                           "checks": [check(c) for c in r.checks], "metrics": r.outcome.metrics}
                          for r in results]}

@@ -6,6 +6,7 @@ import time, so a worker sets its thread environment before they load.
 """
 from __future__ import annotations
 
+import json
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -45,7 +46,9 @@ def run_job(job: Job, out: Path) -> Outcome:
         pipeline = None if job.variant == ORACLE else variant_config(job.variant)
         metrics = run_episode(job.scenario, out / "episodes" / job.name, job.seconds, job.seed,
                               overwrite=True, progress=False, pipeline=pipeline,
-                              pipeline_name=None if pipeline is None else job.variant)
+                              pipeline_name=None if pipeline is None else job.variant,
+                              scenario_overlay=json.loads(job.overlay) if job.overlay else None,
+                              overlay_name=f"fault {job.fault}")
         return Outcome(job, metrics, None)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is reported, not raised
         message = " ".join(str(exc).split()) or "(no message)"

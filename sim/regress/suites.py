@@ -8,10 +8,13 @@ experiments/regression/suites.yaml::
         episodes:
           - {scenario: default, variant: WIDTH_GRR, seeds: [0, 1], seconds: 24.0}
           - {scenario: default, variant: oracle, seeds: [0]}   # seconds: the scenario's
+          - {scenario: default, variant: WIDTH_GRR, seeds: [0], faults: [drops_20, cut_in]}
 
 ``variant`` is ``oracle`` (the ground-truth follower) or a pipeline variant name
-(mpf.variants). A (scenario, variant) pair appears at most once per suite: it is the
-key of the suite's baseline entry.
+(mpf.variants). A (scenario, variant) pair appears at most once per suite (per fault,
+for entries with faults): it is the key of the suite's baseline entry. An entry with ``faults`` (names in
+experiments/regression/faults.yaml, sim/regress/faults.py) runs once per fault and seed
+with that fault's overlay and is held to the fault's fixed thresholds instead.
 """
 from __future__ import annotations
 
@@ -33,6 +36,8 @@ class SuiteEpisode:
     seeds: tuple[int, ...] = field(metadata=dict(doc="episode seeds", range=(0, None)))
     seconds: float | None = field(default=None, metadata=dict(
         doc="sim seconds per episode (null: the scenario's duration)", unit="s", range=(0.0, None)))
+    faults: tuple[str, ...] = field(default=(), metadata=dict(
+        doc="fault names (experiments/regression/faults.yaml); each runs over every seed"))
 
     @property
     def key(self) -> tuple[str, str]:
@@ -55,6 +60,9 @@ class Job:
     variant: str
     seed: int
     seconds: float | None
+    fault: str | None = None
+    overlay: str | None = None
+    """The fault's scenario overlay as JSON text."""
 
     @property
     def key(self) -> tuple[str, str]:
@@ -62,11 +70,13 @@ class Job:
 
     @property
     def name(self) -> str:
-        return f"{Path(self.scenario).stem}_{self.variant}_s{self.seed}"
+        fault = f"_{self.fault}" if self.fault else ""
+        return f"{Path(self.scenario).stem}_{self.variant}{fault}_s{self.seed}"
 
 
 def load_suite(name: str, path: str | Path = SUITES_FILE) -> Suite:
-    """Suite ``name`` of a suites file, validated (scenarios load, variants exist)."""
+    """Suite ``name`` of a suites file, validated (scenarios load with each of their
+    faults, variants exist)."""
     source = str(path)
     data = read_yaml(path)
     suites = data.get("suites") if isinstance(data, dict) else None
@@ -88,15 +98,19 @@ def _check_episodes(suite: Suite, source: str, path: str) -> None:
     seen = set()
     for i, episode in enumerate(suite.episodes):
         where = f"{path}[{i}]"
-        if episode.key in seen:
-            raise ConfigError(source, where, f"{episode.key} appears twice; one entry per (scenario, variant)")
-        seen.add(episode.key)
+        keys = {episode.key + (f,) for f in episode.faults or (None,)}
+        if keys & seen:
+            raise ConfigError(source, where, f"{episode.key} appears twice; one entry per (scenario, variant)"
+                              " (and fault)")
+        seen |= keys
         if not episode.seeds:
             raise ConfigError(source, f"{where}.seeds", "is empty; need at least one seed")
         try:
             scenario = load_scenario(episode.scenario)[0]
             if episode.variant != ORACLE:
                 variant_config(episode.variant)
+            for j, fault in enumerate(episode.faults):
+                load_scenario(episode.scenario, *fault_overlay(episode, j, source, where))
         except ConfigError as exc:
             raise ConfigError(source, where, str(exc)) from None
         if episode.seconds is not None and episode.seconds <= scenario.follow.start_after:
@@ -104,7 +118,30 @@ def _check_episodes(suite: Suite, source: str, path: str) -> None:
                               f"holds the robot for its first {scenario.follow.start_after} s")
 
 
+def fault_overlay(episode: SuiteEpisode, index: int, source: str, where: str) -> tuple[dict, str]:
+    """(overlay mapping, overlay name) of an entry's ``index``-th fault."""
+    import json
+
+    from sim.regress.faults import load_faults, overlay_for
+
+    name = episode.faults[index]
+    faults = load_faults()
+    if name not in faults:
+        raise ConfigError(source, f"{where}.faults[{index}]", f"unknown fault {name!r}; faults: {', '.join(faults)}")
+    return json.loads(overlay_for(faults[name], episode.scenario, source, f"{where}.faults[{index}]")), f"fault {name}"
+
+
 def suite_jobs(suite: Suite, seeds: int | None = None) -> list[Job]:
-    """The suite's episodes x seeds; ``seeds`` = K replaces every list by 0..K-1."""
-    return [Job(e.scenario, e.variant, seed, e.seconds) for e in suite.episodes
-            for seed in (range(seeds) if seeds is not None else e.seeds)]
+    """The suite's episodes x faults x seeds, breadth first: every entry and fault at its
+    first seed, then at its second, ... (so an interrupted run has covered the most);
+    ``seeds`` = K replaces every list by 0..K-1."""
+    from sim.regress.faults import load_faults, overlay_for
+
+    faults = load_faults() if any(e.faults for e in suite.episodes) else {}
+    jobs = []
+    for e in suite.episodes:
+        for fault in e.faults or (None,):
+            overlay = overlay_for(faults[fault], e.scenario, "suite", fault) if fault else None
+            jobs += [(rank, Job(e.scenario, e.variant, seed, e.seconds, fault, overlay))
+                     for rank, seed in enumerate(range(seeds) if seeds is not None else e.seeds)]
+    return [job for _, job in sorted(jobs, key=lambda pair: pair[0])]

@@ -39,6 +39,8 @@ DEFAULT_VARIANT = "WIDTH_GRR"
 """Pipeline variant the base config starts from (a --config file may name another)."""
 HOLDOUT_SEED0 = 1000
 """Held-out seeds are HOLDOUT_SEED0 .. HOLDOUT_SEED0 + K - 1; tuning seeds are 0 .. K - 1."""
+MAX_TUNING_SEEDS = 100
+"""Tuning seeds stay below 100: seeds 100.. are the reported tables' (experiments/paper_results.py)."""
 STARTUP_TRIALS = 5
 """Random trials before TPE models the history."""
 STUDY_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
@@ -228,6 +230,9 @@ def check_settings(settings: TuneSettings) -> None:
                         ("--seeds", settings.seeds), ("--holdout-seeds", settings.holdout_seeds)):
         if value < 1:
             raise ConfigError(flag, "", f"{value} is not allowed; need at least 1")
+    if settings.seeds > MAX_TUNING_SEEDS:
+        raise ConfigError("--seeds", "", f"{settings.seeds} is not allowed; at most {MAX_TUNING_SEEDS} "
+                          "(seeds 100.. are evaluation seeds)")
     if settings.seconds is not None and not settings.seconds > 0:
         raise ConfigError("--seconds", "", f"{settings.seconds} is not allowed; need a positive number")
     if not settings.scenarios:

@@ -125,7 +125,9 @@ def test_unparseable_scenario_files_are_rejected(tmp_path, capsys, text, message
 def test_unknown_scenario_name_lists_the_builtin_ones(tmp_path, capsys):
     assert run(["nosuchscene", "--out", tmp_path / "out"]) == 2
     err = capsys.readouterr().err
-    assert "unknown scenario 'nosuchscene'; built-in: close_range, default," in err and "room_lookalike" in err
+    from sim.scenario import builtin_names
+    assert "unknown scenario 'nosuchscene'; built-in: " + ", ".join(builtin_names()) in err
+    assert "room_lookalike" in err and "\n" not in err.strip()
 
 
 def test_a_killed_run_leaves_a_readable_groundtruth_log(tmp_path):

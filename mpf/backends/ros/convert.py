@@ -1,0 +1,120 @@
+"""ROS 1 messages <-> mpf types, with validation; no ROS import needed.
+
+Every reader takes a message object of any library (rospy's generated classes, rosbags'
+dataclasses or a test double with the same attribute names) and raises ``BadInput``
+when the message cannot be trusted: wrong encoding or size, non-finite numbers, a zero
+focal length. (The quaternion and transform-chain helpers are mpf.backends.bag's.)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mpf.backends import topics
+from mpf.backends.bag.messages import quaternion_yaw
+from mpf.camera import CameraIntrinsics
+from mpf.types import Detection, Odometry, Pose2D
+
+IMAGE_ENCODINGS = ("rgb8", "bgr8")
+"""sensor_msgs/Image encodings the node accepts."""
+
+
+class BadInput(ValueError):
+    """A message rejected as input; ``kind`` names the stream (image, camera_info, ...)."""
+
+    def __init__(self, kind: str, message: str):
+        self.kind = kind
+        super().__init__(f"{kind}: {message}")
+
+
+def stamp_seconds(stamp) -> float:
+    """A ROS time (secs, nsecs) -> seconds."""
+    return int(stamp.secs) + 1e-9 * int(stamp.nsecs)
+
+
+def stamp_key(stamp) -> int:
+    """A ROS time -> integer nanoseconds (exact key for matching messages by stamp)."""
+    return int(stamp.secs) * 1_000_000_000 + int(stamp.nsecs)
+
+
+def time_fields(seconds: float) -> tuple[int, int]:
+    """Seconds -> (secs, nsecs) of a ROS time, rounded to the nearest nanosecond (so a
+    stamp read with ``stamp_seconds`` and written back keeps its ``stamp_key``)."""
+    return divmod(int(round(seconds * 1e9)), 1_000_000_000)
+
+
+def image_from_msg(msg) -> np.ndarray:
+    """sensor_msgs/Image (rgb8 or bgr8) -> (H, W, 3) uint8 RGB array (a copy)."""
+    if msg.encoding not in IMAGE_ENCODINGS:
+        raise BadInput("image", f"encoding {msg.encoding!r} is not one of {', '.join(IMAGE_ENCODINGS)}")
+    width, height, step = int(msg.width), int(msg.height), int(msg.step)
+    if width <= 0 or height <= 0 or step < 3 * width:
+        raise BadInput("image", f"size {width}x{height} with row step {step} is not a colour image")
+    data = bytes(msg.data)
+    if len(data) != step * height:
+        raise BadInput("image", f"holds {len(data)} bytes, expected {step} x {height}")
+    rows = np.frombuffer(data, np.uint8).reshape(height, step)
+    image = rows[:, :3 * width].reshape(height, width, 3)
+    return np.ascontiguousarray(image[:, :, ::-1] if msg.encoding == "bgr8" else image)
+
+
+def image_from_compressed(msg) -> np.ndarray:
+    """sensor_msgs/CompressedImage (jpeg or png) -> (H, W, 3) uint8 RGB array."""
+    import cv2
+
+    bgr = cv2.imdecode(np.frombuffer(bytes(msg.data), np.uint8), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise BadInput("image", f"compressed data ({msg.format!r}, {len(msg.data)} bytes) does not decode")
+    return np.ascontiguousarray(bgr[:, :, ::-1])
+
+
+def image_to_fields(image: np.ndarray) -> dict:
+    """(H, W, 3) uint8 RGB -> the sensor_msgs/Image body (all but header), rgb8."""
+    height, width = image.shape[:2]
+    return dict(height=height, width=width, encoding="rgb8", is_bigendian=0,
+                step=3 * width, data=np.ascontiguousarray(image, np.uint8).tobytes())
+
+
+def intrinsics_from_camera_info(msg) -> CameraIntrinsics:
+    """sensor_msgs/CameraInfo -> pinhole intrinsics from K (distortion is not modelled)."""
+    k = [float(v) for v in msg.K]
+    width, height = int(msg.width), int(msg.height)
+    if len(k) != 9 or not all(math.isfinite(v) for v in k):
+        raise BadInput("camera_info", f"K {k} is not 9 finite numbers")
+    fx, fy, cx, cy = k[0], k[4], k[2], k[5]
+    if width <= 0 or height <= 0:
+        raise BadInput("camera_info", f"image size {width}x{height} is not positive")
+    if fx <= 0 or fy <= 0:
+        raise BadInput("camera_info", f"focal length fx {fx}, fy {fy} is not positive")
+    return CameraIntrinsics(width, height, fx, fy, cx, cy)
+
+
+def camera_info_fields(k: CameraIntrinsics) -> dict:
+    """Intrinsics -> the sensor_msgs/CameraInfo body (all but header), plumb_bob, no distortion."""
+    return dict(width=k.width, height=k.height, distortion_model="plumb_bob", D=[0.0] * 5,
+                K=[k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0],
+                R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                P=[k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0])
+
+
+def odometry_from_msg(msg) -> Odometry:
+    """nav_msgs/Odometry -> planar Odometry (header stamp, x, y, yaw, body v and w)."""
+    p, q = msg.pose.pose.position, msg.pose.pose.orientation
+    values = (p.x, p.y, q.x, q.y, q.z, q.w, msg.twist.twist.linear.x, msg.twist.twist.angular.z)
+    if not all(math.isfinite(float(v)) for v in values):
+        raise BadInput("odometry", "pose or twist is not finite")
+    if abs(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2) - 1.0) > 0.1:
+        raise BadInput("odometry", "orientation is not a unit quaternion")
+    return Odometry(stamp_seconds(msg.header.stamp), Pose2D(float(p.x), float(p.y), quaternion_yaw(q)),
+                    float(msg.twist.twist.linear.x), float(msg.twist.twist.angular.z))
+
+
+def detections_from_cloud(msg) -> list[Detection]:
+    """PointCloud2 rows in topics.DETECTION_FIELDS -> detections (non-finite rows are
+    left for the pipeline's own sanitising)."""
+    try:
+        rows = topics.unpack_rows(msg, topics.DETECTION_FIELDS)
+    except ValueError as exc:
+        raise BadInput("detections", str(exc)) from None
+    return topics.rows_to_detections(rows)

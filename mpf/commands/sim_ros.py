@@ -1,0 +1,53 @@
+"""``mpf sim-ros``: the simulator as a ROS 1 robot (Dingo + RealSense topics, ground truth)."""
+from __future__ import annotations
+
+import argparse
+import math
+
+from mpf.configio import ConfigError
+
+HELP = "run a scenario as a ROS 1 robot: camera, odometry, TF, /clock, ground truth; obeys /cmd_vel"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", nargs="?", default="default",
+                        help="built-in scenario name (sim/scenes/) or a YAML file (default: default)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
+    pace = parser.add_mutually_exclusive_group()
+    pace.add_argument("--rate", type=float, default=1.0, help="sim seconds per wall second (default 1.0)")
+    pace.add_argument("--fast", action="store_true", help="run as fast as possible (robot nodes use /clock)")
+    parser.add_argument("--seconds", type=float, default=None, help="sim seconds (default: the scenario's)")
+    parser.add_argument("--out", default=None, help="folder for metrics.json, groundtruth.csv, commands.csv")
+    parser.add_argument("--overwrite", action="store_true", help="replace a previous run in --out")
+    parser.add_argument("--compressed", action="store_true",
+                        help="also publish the image as jpeg sensor_msgs/CompressedImage")
+    parser.add_argument("--wait-for-robot", type=float, default=0.0, metavar="S",
+                        help="hold sim time at 0 until a node publishes /cmd_vel and subscribes "
+                             "to the image, at most S wall seconds (default 0: start at once)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    if not args.fast and not (math.isfinite(args.rate) and args.rate > 0):
+        raise ConfigError("--rate", "", f"{args.rate!r} is not allowed; need a positive number")
+    try:
+        import rosgraph
+        import rospy  # noqa: F401
+    except ImportError:
+        raise ConfigError("mpf sim-ros", "", "rospy is not importable: install ROS 1 (Debian: ros-core "
+                          "python3-rospy python3-sensor-msgs python3-geometry-msgs python3-nav-msgs "
+                          "python3-tf2-msgs python3-rosgraph-msgs)") from None
+    if not rosgraph.is_master_online():
+        raise ConfigError("mpf sim-ros", "ROS_MASTER_URI", f"no ROS master answers at {rosgraph.get_master_uri()}; "
+                          "start roscore (or set ROS_MASTER_URI) first")
+    from sim.ros_bridge.bridge import run_sim_ros
+
+    s = run_sim_ros(args.scenario, Path(args.out) if args.out else None, args.seconds, args.seed,
+                    None if args.fast else args.rate, args.compressed, args.wait_for_robot,
+                    args.overwrite, progress=not args.quiet)
+    print(f"mpf_sim: {s['sim_seconds']} sim s in {s['wall_seconds']} s ({s['real_time_factor']}x real time), "
+          f"{s['frames_published']} frames published, {s['commands_received']} commands received, "
+          f"target_correct_ratio {s['target_correct_ratio']}, collisions {s['collisions']}")
+    return 0

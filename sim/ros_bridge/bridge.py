@@ -1,0 +1,288 @@
+"""`mpf sim-ros`: one scenario run as a ROS 1 node that looks like a Dingo with a RealSense.
+
+Clock: the node sets /use_sim_time and publishes /clock (sim time) at every control
+step and frame delivery; paced to ``rate`` x real time, or unpaced with ``fast``. Start
+robot nodes after it (rospy reads /use_sim_time at init).
+
+Published per 50 Hz control step: /clock, odometry (wheel odometry, odom -> base_link)
+and /tf odom -> base_link. Per delivered frame (header stamp = capture time, frame
+camera_color_optical_frame): the rgb8 image (and jpeg CompressedImage with
+``compressed``), camera_info and the seeded oracle detections (topics.DETECTIONS). Per
+captured frame: ground truth (topics.GT_PEOPLE, GT_ROBOT, GT_BOXES). Once, latched:
+/tf_static base_link -> camera_link -> optical frame, GT_TARGET, GT_PEOPLE_NAMES, and
+topics.PAUSE (true until the scenario's follow.start_after, when it is > 0).
+
+Subscribed: /cmd_vel (each Twist is a base command at its arrival's sim time; the base
+stops after its 0.25 s cmd_vel timeout), topics.TARGET (scored, see scoring.py) and
+topics.SIM_CAMERA_ENABLED (test hook: false stops the camera stream).
+"""
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import rospy
+from geometry_msgs.msg import PointStamped, PoseArray, Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, PointCloud2
+from std_msgs.msg import Bool, String
+from tf2_msgs.msg import TFMessage
+from tqdm import tqdm
+
+from mpf.backends import topics as T
+from mpf.backends.bag.messages import matrix_quaternion, yaw_quaternion
+from mpf.backends.ros.convert import stamp_seconds
+from mpf.camera import OPTICAL_FROM_LINK
+from mpf.configio import ConfigError
+from mpf.logio import CsvLog, write_json_atomic
+from mpf.types import Command
+from sim.backend import SimRobot
+from sim.detector import OracleDetector
+from sim.episode import _score_capture, groundtruth_columns, groundtruth_row, prepare_world
+from sim.metrics import FollowMetrics
+from sim.record import gt_box_rows
+from sim.ros_bridge import messages as M
+from sim.ros_bridge.scoring import TargetScoring
+from sim.world import World
+
+NODE_NAME = "mpf_sim"
+OUT_FILES = ("metrics.json", "groundtruth.csv", "commands.csv")
+COMMAND_COLUMNS = ("t", "v", "w")
+"""commands.csv: arrival sim time (s) and the Twist's linear.x (m/s) and angular.z (rad/s)."""
+FINAL_WAIT = 0.2
+"""Wall seconds to collect commands and points still in flight after the last frame."""
+
+
+class SimRosBridge:
+    """Publishers, subscribers and the pacing of one simulated episode."""
+
+    def __init__(self, world: World, rate: float | None, compressed: bool, start_after: float):
+        self.world, self.rate, self.compressed, self.start_after = world, rate, compressed, start_after
+        self.robot: SimRobot | None = None
+        self.sim_now = 0.0
+        self.camera_enabled = True
+        self._lock = threading.Lock()
+        self._command: Command | None = None
+        self.commands: deque[tuple[float, float, float]] = deque()
+        self.targets: deque[tuple[float, np.ndarray]] = deque()
+        self._wall0: float | None = None
+        self._paused = start_after > 0
+        pub = rospy.Publisher
+        self.clock = pub("/clock", Clock, queue_size=10)
+        self.image = pub(T.IMAGE, Image, queue_size=2)
+        self.compressed_image = pub(T.COMPRESSED_IMAGE, CompressedImage, queue_size=2) if compressed else None
+        self.info = pub(T.CAMERA_INFO, CameraInfo, queue_size=2)
+        self.detections = pub(T.DETECTIONS, PointCloud2, queue_size=5)
+        self.odometry = pub(T.ODOMETRY, Odometry, queue_size=10)
+        self.tf = pub("/tf", TFMessage, queue_size=10)
+        self.people = pub(T.GT_PEOPLE, PoseArray, queue_size=5)
+        self.truth_robot = pub(T.GT_ROBOT, Odometry, queue_size=5)
+        self.boxes = pub(T.GT_BOXES, PointCloud2, queue_size=5)
+        self.pause = pub(T.PAUSE, Bool, queue_size=1, latch=True)
+        latched = {name: pub(name, String, queue_size=1, latch=True) for name in (T.GT_TARGET, T.GT_PEOPLE_NAMES)}
+        latched[T.GT_TARGET].publish(String(world.names[world.target_index]))
+        latched[T.GT_PEOPLE_NAMES].publish(String(",".join(world.names)))
+        self._latched = latched
+        mount = world.camera.mount
+        self.tf_static = pub("/tf_static", TFMessage, queue_size=1, latch=True)
+        self.tf_static.publish(M.tf_message(0.0, [
+            (T.BASE_FRAME, T.CAMERA_FRAME, mount.translation(), matrix_quaternion(mount.rotation())),
+            (T.CAMERA_FRAME, T.OPTICAL_FRAME, np.zeros(3), matrix_quaternion(OPTICAL_FROM_LINK.T))]))
+        if self._paused:
+            self.pause.publish(Bool(True))
+        self.cmd_sub = rospy.Subscriber(T.CMD_VEL, Twist, self._on_cmd, queue_size=10)
+        self._subs = [self.cmd_sub,
+                      rospy.Subscriber(T.TARGET, PointStamped, self._on_target, queue_size=20),
+                      rospy.Subscriber(T.SIM_CAMERA_ENABLED, Bool, self._on_camera, queue_size=5)]
+
+    # --- callbacks (rospy threads) ----------------------------------------------------
+    def _on_cmd(self, msg: Twist) -> None:
+        with self._lock:
+            self._command = Command(float(msg.linear.x), float(msg.angular.z))
+            self.commands.append((self.sim_now, self._command.v, self._command.w))
+
+    def _on_target(self, msg: PointStamped) -> None:
+        with self._lock:
+            self.targets.append((stamp_seconds(msg.header.stamp), np.array([msg.point.x, msg.point.y])))
+
+    def _on_camera(self, msg: Bool) -> None:
+        self.camera_enabled = bool(msg.data)
+
+    # --- the sim side (main thread) ----------------------------------------------------
+    def wait_for_robot(self, timeout: float) -> bool:
+        """Hold sim time at 0 until a node publishes /cmd_vel and one subscribes to the
+        image (or its detections); False if ``timeout`` (s, wall) passes first."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            self.clock.publish(M.clock(0.0))
+            seen = (self.image.get_num_connections() + (self.compressed_image.get_num_connections()
+                                                         if self.compressed_image else 0))
+            if self.cmd_sub.get_num_connections() > 0 and seen > 0:
+                return True
+            time.sleep(0.05)
+        return False
+
+    def advance_clock(self, t: float) -> None:
+        """Wait until ``t`` (sim s) is due in wall time (unless fast), then publish it."""
+        if self.rate is not None:
+            if self._wall0 is None:
+                self._wall0 = time.monotonic() - t / self.rate
+            delay = self._wall0 + t / self.rate - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+        self.sim_now = t
+        self.clock.publish(M.clock(t))
+
+    def on_tick(self, world: World) -> None:
+        """Each control step: pace, clock, apply the newest command, odometry and TF."""
+        t = world.time
+        self.advance_clock(t)
+        with self._lock:
+            command, self._command = self._command, None
+        if command is not None:
+            self.robot.send(command)
+        odom = world.robot.odometry()
+        self.odometry.publish(M.odometry(odom.stamp, T.ODOM_FRAME, T.BASE_FRAME, odom.pose, odom.v, odom.w))
+        self.tf.publish(M.tf_message(odom.stamp, [(T.ODOM_FRAME, T.BASE_FRAME,
+                                                   np.array([odom.pose.x, odom.pose.y, 0.0]),
+                                                   yaw_quaternion(odom.pose.yaw))]))
+        if self._paused and t >= self.start_after:
+            self._paused = False
+            self.pause.publish(Bool(False))
+
+    def publish_frame(self, frame, detections) -> None:
+        t, optical = frame.stamp, T.OPTICAL_FRAME
+        self.image.publish(M.image(frame.image, t, optical))
+        if self.compressed_image is not None:
+            self.compressed_image.publish(M.compressed_image(frame.image, t, optical))
+        self.info.publish(M.camera_info(frame.camera.intrinsics, t, optical))
+        self.detections.publish(M.rows_cloud(T.detections_to_rows(detections), T.DETECTION_FIELDS, t, optical))
+
+    def publish_truth(self, capture) -> None:
+        t = capture.stamp
+        self.people.publish(M.pose_array(t, T.WORLD_FRAME, [p.pose for p in capture.people]))
+        self.truth_robot.publish(M.odometry(t, T.WORLD_FRAME, T.BASE_FRAME, capture.robot_pose,
+                                            capture.robot_v, capture.robot_w))
+        self.boxes.publish(M.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME))
+
+    def drain(self) -> tuple[list, list]:
+        """Commands and target points received since the last call."""
+        with self._lock:
+            commands, targets = list(self.commands), list(self.targets)
+            self.commands.clear()
+            self.targets.clear()
+        return commands, targets
+
+    def close(self) -> None:
+        for sub in self._subs:
+            sub.unregister()
+
+
+def _prepare_out(out: Path, overwrite: bool) -> None:
+    previous = [f for f in OUT_FILES if (out / f).exists()]
+    if previous and not overwrite:
+        raise ConfigError(str(out), "", f"holds a previous run ({', '.join(previous)}); "
+                          "use --overwrite or another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    for name in previous:
+        (out / name).unlink()
+
+
+def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = None, seed: int = 0,
+                rate: float | None = 1.0, compressed: bool = False, wait_for_robot: float = 0.0,
+                overwrite: bool = False, progress: bool = True) -> dict:
+    """Run the scenario as a ROS node until its end (or SIGINT/SIGTERM); ``rate`` None
+    runs as fast as possible. With ``out``, writes groundtruth.csv, commands.csv and
+    metrics.json there. Returns the metrics."""
+    scenario, source, duration, world = prepare_world(scenario_name, seconds, seed)
+    if out is not None:
+        _prepare_out(out, overwrite)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    rospy.init_node(NODE_NAME, disable_signals=True)
+    rospy.set_param("/use_sim_time", True)
+    bridge = SimRosBridge(world, rate, compressed, scenario.follow.start_after)
+    metrics = FollowMetrics(follow_distance=scenario.follow.distance)
+
+    def on_tick(w: World) -> None:
+        pose, _, _ = w.robot.ground_truth()
+        metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), *w.touching())
+        bridge.on_tick(w)
+
+    robot = SimRobot(world, seed, duration, on_tick)
+    bridge.robot = robot
+    detector = OracleDetector(scenario.detector, np.random.default_rng([seed, 0xDE7]))
+    scoring = TargetScoring(world.target_index)
+    print(f"{NODE_NAME}: ready ({scenario_name}, seed {seed}, "
+          f"{'fast' if rate is None else f'{rate}x real time'})", flush=True)
+    if wait_for_robot > 0 and not bridge.wait_for_robot(wait_for_robot):
+        rospy.logwarn(f"{NODE_NAME}: no robot node after {wait_for_robot} s; starting anyway")
+    gt_log = CsvLog(out / "groundtruth.csv", groundtruth_columns(world.names)) if out else None
+    cmd_log = CsvLog(out / "commands.csv", COMMAND_COLUMNS) if out else None
+    published, camera_events, received = 0, [], [0]
+    last_image_t, camera_on = None, True
+
+    def absorb() -> None:
+        """Log the commands and score the target points received so far."""
+        commands, targets = bridge.drain()
+        received[0] += len(commands)
+        for t, v, w in commands:
+            if cmd_log:
+                cmd_log.write({"t": t, "v": v, "w": w})
+        for t, xy in targets:
+            scoring.on_target(t, xy)
+
+    bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False, mininterval=0.5)
+    start = time.perf_counter()
+    try:
+        while not stop.is_set() and not rospy.is_shutdown():
+            frame = robot.next_frame()
+            for capture in robot.drain_captures():
+                if gt_log:
+                    gt_log.write(groundtruth_row(capture, world.names))
+                _score_capture(world, metrics, capture)
+                scoring.on_capture(capture)
+                bridge.publish_truth(capture)
+            if frame is None:
+                break
+            bridge.advance_clock(world.time)
+            detections = detector.detect(robot.delivered_truth)
+            if bridge.camera_enabled != camera_on:
+                camera_on = bridge.camera_enabled
+                camera_events.append({"t": round(world.time, 4), "enabled": camera_on,
+                                      "last_image_t": last_image_t})
+            if camera_on:
+                bridge.publish_frame(frame, detections)
+                published += 1
+                last_image_t = round(world.time, 4)
+            absorb()
+            bar.update(round(robot.now(), 2) - bar.n)
+        # commands and points still in flight (e.g. the follower's last zero at shutdown)
+        time.sleep(FINAL_WAIT)
+        absorb()
+    finally:
+        bar.close()
+        robot.close()
+        bridge.close()
+        for log in (gt_log, cmd_log):
+            if log is not None:
+                log.close()
+    wall = time.perf_counter() - start
+    summary = {"scenario": scenario_name, "source": source, "seed": seed,
+               "rate": "fast" if rate is None else rate, "interrupted": stop.is_set(),
+               "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
+               "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
+               **metrics.summary(), "frames_published": published, **scoring.summary(published),
+               "commands_received": received[0], "camera_events": camera_events,
+               "sim_ms_per_frame": robot.ms_per_frame(), "mujoco_warnings": world.warnings(),
+               "rejected_commands": world.robot.rejected_commands}
+    if out is not None:
+        write_json_atomic(out / "metrics.json", summary)
+    rospy.signal_shutdown("scenario finished")
+    return summary
