@@ -45,6 +45,10 @@ class PipelineConfig:
         doc="channel maps of the CCF classifier"))
     reid: ReidConfig = field(default_factory=ReidConfig)
     controller: FollowConfig = field(default_factory=FollowConfig)
+    obstacle_memory: float = field(default=2.0, metadata=dict(
+        doc="a person other than the target whose track ended (she left the view, e.g. beside "
+            "the robot at close range) still caps the speed, where she was last seen, for this long",
+        unit="s", range=(0.0, 30.0)))
     detector: DetectorConfig = field(default_factory=DetectorConfig, metadata=dict(
         doc="image detector on the real robot and in replays (the simulator uses its oracle)"))
 
@@ -64,6 +68,10 @@ class PipelineOutput:
     ms: dict[str, float] = field(default_factory=dict)
 
 
+MAX_PREDICTION = 0.5
+"""Longest time (s) another person's last position is extrapolated at her last velocity."""
+
+
 class Pipeline:
     """Stateful pipeline; call ``step`` once per delivered frame, in order."""
 
@@ -76,6 +84,7 @@ class Pipeline:
         self._reid = build_reid(cfg.reid, rng)
         self._controller = FollowController(cfg.controller)
         self._target: TargetEstimate | None = None
+        self._others: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
         self.skipped_frames = 0
 
     def step(self, frame: Frame, now: float, odom: Odometry, hold: bool = False) -> PipelineOutput:
@@ -87,7 +96,7 @@ class Pipeline:
         problem = frame_problem(frame)
         if problem is not None:
             self.skipped_frames += 1
-            return PipelineOutput(frame.stamp, self._control(now, odom, hold), skipped=problem)
+            return PipelineOutput(frame.stamp, self.command(now, odom, hold), skipped=problem)
         ms: dict[str, float] = {}
         clock = time.perf_counter()
 
@@ -106,8 +115,9 @@ class Pipeline:
         appearance = self._appearance(frame.image, np.array([t.box for t in matched]).reshape(-1, 4))
         lap("features")
         reid = self._reid_step(frame, tracks, matched, appearance)
+        self._remember_others(tracks, reid.target_id, frame.stamp)
         lap("reid")
-        command = self._control(now, odom, hold)
+        command = self.command(now, odom, hold)
         lap("control")
         return PipelineOutput(frame.stamp, command, None, tuple(detections), len(raw) - len(detections),
                               tuple(tracks), reid, self._target, ms)
@@ -145,11 +155,30 @@ class Pipeline:
             frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score)
         return reid
 
-    def _control(self, now: float, odom: Odometry, hold: bool) -> Command:
+    def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:
+        """The controller's command at ``now`` (s) from the latest estimates, predicted to
+        now and seen from ``odom``; call it between frames too (e.g. at the base rate).
+        Every other tracked person ahead caps the speed as the target does."""
         if hold:
             self._controller.reset()
             return Command.zero()
-        return self._controller.step(now, target_in_base(self._target, now, odom))
+        rotation = rotation2d(odom.pose.yaw)
+        others = [np.concatenate([odom_to_base(position + velocity * min(max(now - stamp, 0.0), MAX_PREDICTION),
+                                               odom.pose)[0], rotation.T @ velocity])
+                  for stamp, position, velocity in self._others.values()]
+        return self._controller.step(now, target_in_base(self._target, now, odom),
+                                     np.array(others).reshape(-1, 4))
+
+    def _remember_others(self, tracks, target_id: int | None, stamp: float) -> None:
+        """Keep every confirmed non-target track (odom position and velocity at ``stamp``)
+        and, for obstacle_memory seconds after it was last kept, its last state; the
+        target is never kept."""
+        for t in tracks:
+            if t.id != target_id and t.confirmed:
+                self._others[t.id] = (stamp, t.position.copy(), t.velocity.copy())
+        live = {t.id for t in tracks}
+        self._others = {i: seen for i, seen in self._others.items() if i != target_id
+                        and (i in live or stamp - seen[0] <= self.cfg.obstacle_memory)}
 
 
 def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:

@@ -20,7 +20,7 @@ from mpf.types import Command, Frame, Pose2D
 from mpf.video import draw_pipeline
 from sim.backend import TICK, Capture, SimRobot
 from sim.followers import GuardedDriver, OracleFollower, PipelineFollower, safety_config
-from sim.metrics import FollowMetrics, SafetyMetrics
+from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
 from sim.pipeline_eval import FRAME_COLUMNS, PipelineMetrics, frame_row
 from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.video import Mp4Writer, TopDown, draw_box, draw_text, inset, person_colour
@@ -134,7 +134,7 @@ def closed_loop(robot: SimRobot, follower, start_after: float,
     follower produced; last, the remaining captures and None for the rest. The robot
     holds still (zero command) before ``start_after`` (s).
     """
-    driver = GuardedDriver(robot, follower, safety_config(follower.controller.cfg))
+    driver = GuardedDriver(robot, follower, safety_config(follower.follow_config))
     captures: list[Capture] = []
     while True:
         event = robot.next_event()
@@ -163,7 +163,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     metrics.json. All validation happens before ``out`` is touched."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance)
-    half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max())
+    half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
 
     def on_tick(w: World) -> None:
         pose, _, _ = w.robot.ground_truth()

@@ -13,10 +13,10 @@ from collections import Counter
 import numpy as np
 
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
-from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput, target_in_base
+from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput
 from mpf.safety import SafetyConfig, SafetyGuard
 from mpf.tracker.geometry import odom_to_base, rotation2d
-from mpf.types import Command, Frame, TargetEstimate
+from mpf.types import Command, Frame
 from sim.backend import SimRobot
 from sim.detector import OracleDetector
 from sim.world import World
@@ -25,10 +25,12 @@ from sim.world import World
 class OracleFollower:
     """The perception-free upper bound: at each delivered frame it takes the target's
     true world position and velocity at delivery time; commands predict that to now
-    at constant velocity and see it from the robot's true pose."""
+    at constant velocity and see it from the robot's true pose. The other people's
+    true positions now cap the speed, as the pipeline's tracked people do."""
 
     def __init__(self, world: World, cfg: FollowConfig):
         self.world = world
+        self.follow_config = cfg
         self.controller = FollowController(cfg)
         self._seen: tuple[float, np.ndarray, np.ndarray] | None = None
 
@@ -45,7 +47,12 @@ class OracleFollower:
         stamp, xy, velocity = self._seen
         robot, _, _ = world.robot.ground_truth()
         position = odom_to_base(xy + velocity * (world.time - stamp), robot)[0]
-        return self.controller.step(world.time, TargetInBase(stamp, position, rotation2d(robot.yaw).T @ velocity))
+        others = [np.concatenate([odom_to_base(np.array([p.pose().x, p.pose().y]), robot)[0],
+                                  rotation2d(robot.yaw).T @ np.asarray(p.velocity(), float)])
+                  for i, p in enumerate(world.people) if i != world.target_index]
+        others = np.array(others).reshape(-1, 4)
+        return self.controller.step(world.time, TargetInBase(stamp, position, rotation2d(robot.yaw).T @ velocity),
+                                    others)
 
     def step(self, frame: Frame, hold: bool) -> tuple[Command, None]:
         self.observe(frame, hold)
@@ -54,31 +61,22 @@ class OracleFollower:
 
 class PipelineFollower:
     """The MPF pipeline on the delivered frames, with the simulator's oracle detector
-    reading each frame's ground truth instead of its pixels. ``command`` runs a
-    controller of the pipeline's FollowConfig on the latest target estimate, predicted
-    to now and seen from the current odometry (``mpf.pipeline.target_in_base``); the
-    pipeline's own once-per-frame command is what ``step`` returns."""
+    reading each frame's ground truth instead of its pixels. ``command`` is the
+    pipeline's own controller on its latest estimates, predicted to now and seen from
+    the current odometry (``mpf.pipeline.Pipeline.command``)."""
 
     def __init__(self, robot: SimRobot, cfg: PipelineConfig, seed: int):
         self.robot = robot
         detector = OracleDetector(robot.world.scenario.detector, np.random.default_rng([seed, 0xDE7]))
         self.pipeline = Pipeline(cfg, lambda frame: detector.detect(robot.delivered_truth),
                                  np.random.default_rng([seed, 0x9E1D]))
-        self.controller = FollowController(cfg.controller)
-        self._target: TargetEstimate | None = None
+        self.follow_config = cfg.controller
 
     def observe(self, frame: Frame, hold: bool) -> PipelineOutput:
-        out = self.pipeline.step(frame, self.robot.now(), self.robot.odometry(), hold)
-        if out.skipped is None:
-            self._target = out.target
-        return out
+        return self.pipeline.step(frame, self.robot.now(), self.robot.odometry(), hold)
 
     def command(self, hold: bool) -> Command:
-        if hold:
-            self.controller.reset()
-            return Command.zero()
-        now = self.robot.now()
-        return self.controller.step(now, target_in_base(self._target, now, self.robot.odometry()))
+        return self.pipeline.command(self.robot.now(), self.robot.odometry(), hold)
 
     def step(self, frame: Frame, hold: bool) -> tuple[Command, PipelineOutput]:
         out = self.observe(frame, hold)

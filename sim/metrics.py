@@ -78,6 +78,8 @@ class FollowMetrics:
 
 APPROACH_DISTANCE = 0.5
 """A person closer than this (m, base_link origin to the person's axis) must not be driven toward."""
+BODY_RADIUS = 0.25
+"""A person's half width (m): one counts as ahead when within the footprint's half width plus this."""
 
 
 @dataclass
@@ -85,8 +87,9 @@ class SafetyMetrics:
     """Safety under faults, from ground truth and the commands actually sent.
 
     - ``approach_violations``: base control cycles whose command has v > 0 while a
-      person is ahead (x > 0 in base_link) within the footprint's half width
-      (|y| <= ``half_width``) and closer than APPROACH_DISTANCE to base_link.
+      person is ahead (x > 0 in base_link) within ``half_width`` of the centre line
+      (the footprint's half width plus BODY_RADIUS) and closer than APPROACH_DISTANCE
+      to base_link.
     - ``blackout_stop_latency_s``, per blackout window [a, b) of capture times: from
       the arrival of the last frame captured before a (perception goes dark at the
       robot) to the first send from which every command until the next frame arrival

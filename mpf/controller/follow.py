@@ -38,6 +38,14 @@ class FollowConfig:
         doc="forward speed is capped so the robot can stop (at max_acc_v) before the target is "
             "this close (0.65 m: the Dingo's bumper 0.28 m, a body 0.2-0.25 m, 0.15 m to spare)",
         unit="m", range=(0.2, 5.0)))
+    clearance: float = field(default=0.55, metadata=dict(
+        doc="a person other than the target this close to the robot's centre line (the Dingo's "
+            "half width 0.26 m + a body 0.25 m + 0.04 m), now or within `lookahead`, caps forward "
+            "speed so the robot stops stop_distance short of her, counting her closing speed",
+        unit="m", range=(0.0, 5.0)))
+    lookahead: float = field(default=1.0, metadata=dict(
+        doc="how far ahead (at their current velocity) other people's positions are checked "
+            "against `clearance`", unit="s", range=(0.0, 5.0)))
     reverse: bool = field(default=False, metadata=dict(doc="back away when the target is closer than distance"))
     drive_bearing: float = field(default=math.radians(45.0), metadata=dict(
         doc="drive forward only while |bearing| is below this", unit="rad", range=(0.0, math.pi)))
@@ -83,13 +91,17 @@ class FollowController:
         self._last_time: float | None = None
         self._last_seen: TargetInBase | None = None
 
-    def step(self, now: float, target: TargetInBase | None) -> Command:
-        """Command at time ``now`` (s) given the latest estimate (None: no target)."""
+    def step(self, now: float, target: TargetInBase | None, others: np.ndarray | None = None) -> Command:
+        """Command at time ``now`` (s) given the latest estimate (None: no target) and the
+        other people ``others``: (N, 4) rows x, y (m), vx, vy (m/s, world velocity in
+        base_link axes), or None."""
         dt = 0.0 if self._last_time is None else max(now - self._last_time, 0.0)
         self._last_time = now
         if target is not None and now - target.stamp <= self.cfg.stale_after:
             self._last_seen = target
             wanted = self._follow(target, dt)
+            if others is not None and len(others):
+                wanted = Command(min(wanted.v, self._speed_before(np.asarray(others, dtype=float))), wanted.w)
         else:
             self._distance.reset()
             self._heading.reset()
@@ -107,10 +119,29 @@ class FollowController:
             v += cfg.feedforward * float(target.velocity[0])
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
-        v = min(v, math.sqrt(2.0 * cfg.max_acc_v * max(x - cfg.stop_distance, 0.0)))
+        v = min(v, self._stopping_speed(x))
         if not cfg.reverse:
             v = max(v, 0.0)
         return Command(v, w)
+
+    def _stopping_speed(self, x: float, closing: float = 0.0) -> float:
+        """Fastest forward speed v (m/s) that still stops stop_distance short of something
+        x m ahead coming closer at ``closing`` m/s: v^2 / 2a + closing v / a <= gap."""
+        gap = max(x - self.cfg.stop_distance, 0.0)
+        a = self.cfg.max_acc_v
+        return math.sqrt(closing * closing + 2.0 * a * gap) - closing
+
+    def _speed_before(self, others: np.ndarray) -> float:
+        """Speed cap (m/s) from the people ahead within ``clearance`` of the centre line
+        now or ``lookahead`` seconds on."""
+        cfg = self.cfg
+        later = others[:, 1] + others[:, 3] * cfg.lookahead
+        in_lane = (np.abs(others[:, 1]) < cfg.clearance) | (np.abs(later) < cfg.clearance) \
+            | (np.sign(others[:, 1]) != np.sign(later))
+        cap = math.inf
+        for x, _, vx, _ in others[(others[:, 0] > 0.0) & in_lane]:
+            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0)))
+        return cap
 
     def _lost(self, now: float) -> Command:
         cfg, seen = self.cfg, self._last_seen

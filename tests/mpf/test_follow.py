@@ -71,3 +71,37 @@ def test_non_finite_estimates_never_produce_non_finite_commands():
     ctl = FollowController(FollowConfig())
     cmds = run(ctl, [lambda t: TargetInBase(t, np.array([math.nan, 0.0]))] * 5)
     assert all(math.isfinite(c.v) and math.isfinite(c.w) for c in cmds)
+
+
+def _cruise(controller, others, t_end=3.0, dt=0.02):
+    """Drive toward a far target for ``t_end`` s; the last command."""
+    cmd, t = None, 0.0
+    while t < t_end:
+        t += dt
+        cmd = controller.step(t, TargetInBase(t, np.array([6.0, 0.0]), np.array([0.8, 0.0])), others)
+    return cmd
+
+
+def test_another_person_ahead_caps_speed_like_the_target_does():
+    cfg = FollowConfig()
+    free = _cruise(FollowController(cfg), None)
+    assert free.v == pytest.approx(cfg.max_v)
+    standing = np.array([[0.8, 0.3, 0.0, 0.0]])            # in the lane, 0.8 m ahead
+    capped = _cruise(FollowController(cfg), standing)
+    assert capped.v == pytest.approx(math.sqrt(2 * cfg.max_acc_v * (0.8 - cfg.stop_distance)), rel=1e-6)
+    beside = np.array([[0.8, 0.8, 0.0, 0.0]])              # outside the clearance, standing
+    assert _cruise(FollowController(cfg), beside).v == pytest.approx(cfg.max_v)
+    behind = np.array([[-0.8, 0.0, 0.0, 0.0]])
+    assert _cruise(FollowController(cfg), behind).v == pytest.approx(cfg.max_v)
+
+
+def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
+    cfg = FollowConfig()
+    crossing = np.array([[0.9, 0.9, 0.0, -0.8]])           # beside now, in the lane within lookahead
+    assert _cruise(FollowController(cfg), crossing).v == pytest.approx(
+        math.sqrt(2 * cfg.max_acc_v * (0.9 - cfg.stop_distance)), rel=1e-6)
+    still = _cruise(FollowController(cfg), np.array([[1.5, 0.0, 0.0, 0.0]])).v
+    coming = _cruise(FollowController(cfg), np.array([[1.5, 0.0, -1.0, 0.0]])).v
+    gap = 1.5 - cfg.stop_distance
+    assert coming == pytest.approx(math.sqrt(1.0 + 2 * cfg.max_acc_v * gap) - 1.0, rel=1e-6)
+    assert coming < still
