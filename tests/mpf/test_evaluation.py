@@ -1,14 +1,15 @@
 """Precision, average precision, distance bins and the result file, on hand-made frames."""
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from mpf.evaluation.distance import bin_summary, distance_bins
 from mpf.evaluation.identity import identify
-from mpf.evaluation.openloop import FrameResult
+from mpf.evaluation.openloop import FrameResult, SharedAppearance
 from mpf.evaluation.precision import average_precision, centre_error, precision_curve
-from mpf.evaluation.report import centre_errors, result_text
+from mpf.evaluation.report import FRAME_COLUMNS, centre_errors, frame_csv, result_text
 
 
 def box(x1, y1, x2, y2):
@@ -65,3 +66,39 @@ def test_identity_needs_enough_overlap():
     boxes = [box(0, 0, 10, 10), None, box(100, 0, 140, 100)]
     assert identify(box(102, 2, 142, 98), boxes) == 2
     assert identify(box(50, 0, 60, 10), boxes) is None and identify(None, boxes) is None
+
+
+def test_frame_csv_scores_the_frames_with_ground_truth():
+    frames = results() + [FrameResult(5, 0.5, None, None, False, False, None),
+                          FrameResult(6, 0.6, box(0, 0, 10, 10), box(0, 0, 10, 10), True, True, (2.0, 2.25))]
+    lines = frame_csv(frames).splitlines()
+    assert lines[0] == ",".join(FRAME_COLUMNS) and len(lines) == 1 + 6  # frame 5 has no ground truth
+    assert lines[2] == "1,0.1000,1,0,0,inf,,"
+    assert lines[4] == "3,0.3000,0,1,0,inf,,"
+    assert lines[6] == "6,0.6000,1,1,1,0.00,2.0000,2.2500"
+
+
+def test_shared_appearance_computes_each_box_once_per_frame_and_settings():
+    calls = []
+
+    class FakePipeline:
+        def __init__(self, classifier):
+            self.cfg = SimpleNamespace(reid=SimpleNamespace(classifier=classifier), ccf_maps="maps", features="mnv2")
+
+        def _appearance(self, image, boxes):
+            calls.append((self.cfg.reid.classifier, len(boxes)))
+            return [f"{self.cfg.reid.classifier}:{b[0]:.0f}" for b in boxes]
+
+    shared = SharedAppearance()
+    grr, grr2, ccf = FakePipeline("ridge"), FakePipeline("ridge"), FakePipeline("ccf")
+    for p in (grr, grr2, ccf):
+        shared.attach(p)
+    boxes = np.array([box(1, 0, 5, 9), box(7, 0, 9, 9)])
+    shared.new_frame()
+    assert grr._appearance(None, boxes) == ["ridge:1", "ridge:7"]
+    assert grr2._appearance(None, boxes[1:]) == ["ridge:7"]
+    assert ccf._appearance(None, boxes[:1]) == ["ccf:1"]
+    assert calls == [("ridge", 2), ("ccf", 1)]
+    shared.new_frame()
+    grr2._appearance(None, boxes[:1])
+    assert calls[-1] == ("ridge", 1)
