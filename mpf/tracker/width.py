@@ -1,7 +1,8 @@
 """Width-based people tracker (the paper's): linear Kalman filter on box-width positions.
 
 State ``[x, y, vx, vy]`` in odom (m, m/s), constant velocity; the processed measurement
-is the odom ground position of ``width_model.measure_box``, so H = [I 0].
+is the odom ground position of ``width_model.measure_box``, so H = [I 0]; a box cut by
+the image's side gives an ``EdgeMeasurement``, resolved against the track's prediction.
 """
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ from mpf.tracker.association import AssociationConfig, Innovation
 from mpf.tracker.core import Tracker
 from mpf.tracker.geometry import OverlapConfig
 from mpf.tracker.lifecycle import LifecycleConfig
-from mpf.tracker.width_model import GroundMeasurement, WidthObservationConfig, measure_box
+from mpf.tracker.width_model import (EdgeMeasurement, GroundMeasurement, WidthObservationConfig,
+                                     measure_detection_box)
 from mpf.types import Detection, Pose2D
 
 
@@ -51,13 +53,14 @@ class WidthFilter:
     def predict(self, dt: float) -> None:
         self._mean, self._cov = kalman.predict(self._mean, self._cov, dt, self._motion)
 
-    def innovation(self, measurement: GroundMeasurement) -> Innovation:
-        return Innovation(*kalman.innovation(self._mean, self._cov, measurement.position,
-                                             measurement.cov))
+    def innovation(self, measurement: GroundMeasurement | EdgeMeasurement) -> Innovation:
+        z = measurement.at(self._mean[:2])
+        return Innovation(*kalman.innovation(self._mean, self._cov, z.position, z.cov))
 
-    def correct(self, measurement: GroundMeasurement) -> None:
-        self._mean, self._cov = kalman.update(self._mean, self._cov, measurement.position,
-                                              measurement.cov)
+    def correct(self, measurement: GroundMeasurement | EdgeMeasurement) -> None:
+        z = measurement.at(self._mean[:2])
+        mean, self._cov = kalman.update(self._mean, self._cov, z.position, z.cov)
+        self._mean = measurement.constrain(mean)
 
     def position(self) -> np.ndarray:
         return self._mean[:2]
@@ -82,16 +85,15 @@ class WidthModel:
         self._cfg = cfg
 
     def measure(self, detection: Detection, camera: CameraModel,
-                pose: Pose2D) -> GroundMeasurement | None:
+                pose: Pose2D) -> GroundMeasurement | EdgeMeasurement | None:
         box = np.asarray(detection.box, dtype=float)
-        margin = self._cfg.observation.side_margin
-        if not box[2] > box[0] or (margin is not None and (
-                box[0] < margin or box[2] > camera.intrinsics.width - margin)):
+        if not box[2] > box[0]:
             return None
-        return measure_box(box, camera, pose, self._cfg.observation)
+        return measure_detection_box(box, camera, pose, self._cfg.observation)
 
-    def start(self, detection: Detection, measurement: GroundMeasurement,
+    def start(self, detection: Detection, measurement: GroundMeasurement | EdgeMeasurement,
               camera: CameraModel, pose: Pose2D) -> WidthFilter:
+        measurement = measurement.at(None)
         mean = np.concatenate([measurement.position, np.zeros(2)])
         cov = block_diag(measurement.cov, np.eye(2) * self._cfg.init_velocity_var)
         return WidthFilter(mean, cov, self._cfg.motion)

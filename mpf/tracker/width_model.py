@@ -60,10 +60,20 @@ class WidthObservationConfig:
     constant_var: float = field(default=0.5, metadata=dict(
         doc="variance per axis for noise = constant (reference code: 0.5)", unit="m^2",
         range=(1e-6, None)))
-    side_margin: float | None = field(default=None, metadata=dict(
-        doc="ignore boxes reaching within this distance of the image's left or right side "
-            "(their width is truncated, so the range reads too far); null keeps every box "
-            "(paper)", unit="px", range=(0.0, None)))
+    side_cut: Literal["edge", "width", "drop"] = field(default="edge", metadata=dict(
+        doc="a box reaching the image's left or right side (within side_cut_px) is truncated: "
+            "its width reads the range too far, so it only bounds the range from above. edge: "
+            "such a box measures the bearing of its inner edge and that bound, the track's "
+            "prediction supplies the range within it (EdgeMeasurement); width: use its width "
+            "like any box's (paper); drop: ignore it"))
+    side_cut_px: float = field(default=10.0, metadata=dict(
+        doc="a box edge this close to the image's side counts as cut by it (detectors place "
+            "the edges of cut boxes a few pixels either side of it)", unit="px",
+        range=(0.0, None)))
+    min_range: float = field(default=0.5, metadata=dict(
+        doc="nearest a person's centre can be to the camera (the robot's body is in the way; "
+            "the Dingo's camera sits over its centre: half width 0.26 + body radius 0.25); "
+            "edge measurements are held at least this far", unit="m", range=(0.0, None)))
 
 
 @dataclass(frozen=True)
@@ -75,6 +85,70 @@ class GroundMeasurement:
 
     position: np.ndarray
     cov: np.ndarray
+
+    def at(self, predicted: np.ndarray | None) -> "GroundMeasurement":
+        """The measurement to fuse given a track's (2,) predicted position: itself."""
+        return self
+
+    def constrain(self, state: np.ndarray) -> np.ndarray:
+        """A corrected (4,) state ``[x, y, vx, vy]`` within what was measured: unchanged."""
+        return state
+
+
+@dataclass(frozen=True)
+class EdgeMeasurement:
+    """A box cut by the image's side: only its inner edge is a true silhouette edge.
+
+    The person's centre lies ``radius`` beside the edge's tangent ray, at a range (from
+    the camera, m, in the ground plane) of at most ``max_range`` (the width range of
+    the truncated box) and at least ``min_range``. Given a track's predicted position,
+    ``at`` places her on that locus at the predicted range clipped to those bounds: the
+    bearing is measured, the range only where a bound is reached; ``constrain`` then
+    holds the corrected state within the bounds.
+
+    origin : (2,) camera centre in odom (m).  bearing : odom angle of the edge ray (rad).
+    side : +1 when the body lies counter-clockwise of the ray (cut at the image's left),
+    -1 when clockwise.  bound_radial_var : radial variance (m^2) at the bound.
+    bearing_var : variance of the edge ray's angle (rad^2).
+    """
+
+    origin: np.ndarray
+    bearing: float
+    side: int
+    max_range: float
+    min_range: float
+    radius: float
+    bound_radial_var: float
+    bearing_var: float
+
+    def at(self, predicted: np.ndarray | None) -> GroundMeasurement:
+        """The ground measurement on the locus at ``predicted``'s range (None: the bound)."""
+        lo = min(max(self.min_range, 1.05 * self.radius), self.max_range)
+        wanted = self.max_range if predicted is None else float(np.hypot(*(predicted - self.origin)))
+        d = min(max(wanted, lo), self.max_range)
+        bounded = predicted is None or d != wanted
+        angle = self.bearing + self.side * math.asin(min(self.radius / d, 1.0))
+        radial = np.array([math.cos(angle), math.sin(angle)])
+        axes = np.column_stack([radial, [-radial[1], radial[0]]])
+        radial_var = self.bound_radial_var if bounded else self.max_range ** 2
+        cov = axes @ np.diag([radial_var, d * d * self.bearing_var]) @ axes.T
+        return GroundMeasurement(self.origin + d * radial, cov)
+
+    def constrain(self, state: np.ndarray) -> np.ndarray:
+        """The corrected (4,) state ``[x, y, vx, vy]`` projected into the range bounds: a
+        position outside them moves radially onto the nearer bound, and the velocity
+        loses its component carrying it further out (the bearing is observed, the range
+        is not, so a constant-velocity track would otherwise coast through the bound)."""
+        offset = state[:2] - self.origin
+        d = float(np.hypot(*offset))
+        lo = min(max(self.min_range, 1.05 * self.radius), self.max_range)
+        if lo <= d <= self.max_range or d == 0.0:
+            return state
+        radial = offset / d
+        outward = -1.0 if d < lo else 1.0  # the direction in which the bound was crossed
+        speed = float(state[2:] @ radial)
+        velocity = state[2:] - radial * speed if speed * outward > 0 else state[2:]
+        return np.concatenate([self.origin + radial * (lo if d < lo else self.max_range), velocity])
 
 
 def camera_point(box: np.ndarray, camera: CameraModel,
@@ -134,3 +208,29 @@ def measure_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
         cov_base = m @ range_cov(x, z, camera, cfg) @ m.T
     rot = rotation2d(pose.yaw)
     return GroundMeasurement(base_to_odom(base_xy, pose)[0], rot @ cov_base @ rot.T)
+
+
+def measure_detection_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
+                          cfg: WidthObservationConfig) -> GroundMeasurement | EdgeMeasurement | None:
+    """(4,) box -> its measurement under ``cfg.side_cut``: a ``GroundMeasurement``, an
+    ``EdgeMeasurement`` for a box cut by one side of the image, or None (dropped)."""
+    k = camera.intrinsics
+    cut_left = box[0] <= cfg.side_cut_px
+    cut_right = box[2] >= k.width - cfg.side_cut_px
+    if cfg.side_cut == "width" or cut_left == cut_right:  # uncut, or cut on both sides: she is very near
+        return measure_box(box, camera, pose, cfg)
+    if cfg.side_cut == "drop":
+        return None
+    bound = measure_box(box, camera, pose, cfg)
+    v_c = (float(box[1]) + float(box[3])) / 2
+    edge_u = float(box[2] if cut_left else box[0])
+    ray = np.array([[0.0, 0.0, 0.0], [(edge_u - k.cx) / k.fx, (v_c - k.cy) / k.fy, 1.0]])
+    ends = base_to_odom(camera.optical_to_base(ray)[:, :2], pose)
+    origin, direction = ends[0], ends[1] - ends[0]
+    max_range = float(np.hypot(*(bound.position - origin)))
+    radial = (bound.position - origin) / max_range
+    return EdgeMeasurement(
+        origin=origin, bearing=math.atan2(direction[1], direction[0]), side=1 if cut_left else -1,
+        max_range=max_range, min_range=cfg.min_range, radius=cfg.real_width / 2,
+        bound_radial_var=float(radial @ bound.cov @ radial),
+        bearing_var=(cfg.center_px_std / k.fx) ** 2)

@@ -14,7 +14,7 @@ from mpf.camera import CameraModel, CameraMount, D435I_COLOR_640x360
 from mpf.tracker import HeightTracker, WidthTracker, WidthTrackerConfig, track_in_base
 from mpf.tracker.association import AssociationConfig
 from mpf.tracker.lifecycle import LifecycleConfig
-from mpf.tracker.width_model import WidthObservationConfig, measure_box
+from mpf.tracker.width_model import EdgeMeasurement, WidthObservationConfig, measure_box, measure_detection_box
 from mpf.types import Detection, Odometry, Pose2D
 
 CAM = CameraModel(D435I_COLOR_640x360, CameraMount(z=0.88))
@@ -345,13 +345,61 @@ def test_height_track_survives_walking_into_close_range():
     np.testing.assert_allclose(tracks[0].position, pos, atol=0.1)
 
 
-def test_side_margin_ignores_boxes_cut_by_the_image_side():
+def test_side_cut_drop_ignores_boxes_cut_by_the_image_side():
     pose = Pose2D(0.0, 0.0, 0.0)
     cut = person((2.0, 1.45), pose)  # partly left of the image: the box is too narrow
     assert cut.box[0] == 0.0
-    plain = WidthTracker().update([cut], CAM, odom(), 0.0)
+    paper = WidthTrackerConfig(observation=WidthObservationConfig(side_cut="width"))
+    plain = WidthTracker(paper).update([cut], CAM, odom(), 0.0)
     assert np.linalg.norm(plain[0].position) > 1.1 * math.hypot(2.0, 1.45)
-    cfg = WidthTrackerConfig(observation=WidthObservationConfig(side_margin=2.0))
+    cfg = WidthTrackerConfig(observation=WidthObservationConfig(side_cut="drop"))
     assert WidthTracker(cfg).update([cut], CAM, odom(), 0.0) == []
     whole = WidthTracker(cfg).update([person((2.0, 0.5), pose)], CAM, odom(), 0.0)
     np.testing.assert_allclose(whole[0].position, [2.0, 0.5], atol=0.02)
+
+
+def _approach_then_stand(cfg, y=0.45, stop=0.75, speed=1.0):
+    """Track one person walking at ``speed`` from 3 m toward a standing robot along
+    y = ``y``, standing still at x = ``stop`` for 1 s; returns (truth, estimate, box) per frame."""
+    tracker, pose, out = WidthTracker(cfg), Pose2D(0.0, 0.0, 0.0), []
+    for i in range(90):
+        t = i / 30
+        pos = np.array([max(3.0 - speed * t, stop), y])
+        tracks = tracker.update([person(pos, pose, keypoints=False)], CAM, odom(stamp=t), t)
+        out.append((pos, tracks[0].position, person(pos, pose, keypoints=False).box))
+    return out
+
+
+def test_edge_measurement_keeps_a_person_cut_by_the_image_side_near():
+    edge = _approach_then_stand(WidthTrackerConfig())
+    paper = _approach_then_stand(WidthTrackerConfig(observation=WidthObservationConfig(side_cut="width")))
+    pos, estimate, box = edge[-1]
+    assert box[0] == 0.0 and box[2] < CAM.intrinsics.width  # her box is cut on the left only
+    paper_range = np.linalg.norm(paper[-1][1])
+    assert paper_range > np.linalg.norm(pos) + 0.2  # the truncated width reads her far
+    cut = [(p, e) for p, e, b in edge if b[0] == 0.0]
+    assert len(cut) > 30
+    for p, e in cut:  # never farther than the truth by more than 10 cm, never inside min_range
+        assert np.linalg.norm(e) < np.linalg.norm(p) + 0.1
+        assert np.linalg.norm(e) >= 0.5 - 1e-6
+    def inner_edge(xy):  # bearing of her right-hand silhouette edge, seen from the camera
+        return math.atan2(xy[1], xy[0]) - math.asin(RADIUS / np.linalg.norm(xy))
+    assert abs(inner_edge(estimate) - inner_edge(pos)) < math.radians(3)  # on the measured ray
+
+
+def test_edge_measurement_resolves_on_the_locus_within_its_bounds():
+    pose = Pose2D(0.0, 0.0, 0.0)
+    truth = np.array([0.9, 0.45])
+    det = person(truth, pose, keypoints=False)
+    assert det.box[0] == 0.0
+    m = measure_detection_box(det.box, CAM, pose, WidthObservationConfig())
+    assert isinstance(m, EdgeMeasurement) and m.max_range > np.linalg.norm(truth) + 0.1
+    at_truth = m.at(truth)  # the locus passes through her centre
+    np.testing.assert_allclose(at_truth.position, truth, atol=0.03)
+    far = m.at(np.array([3.0, 1.5]))  # a prediction beyond the bound is pulled to it
+    assert np.linalg.norm(far.position - m.origin) == pytest.approx(m.max_range)
+    near = m.at(np.array([0.1, 0.0]))  # and one inside the robot is pushed out to min_range
+    assert np.linalg.norm(near.position - m.origin) == pytest.approx(0.5)
+    assert np.linalg.eigvalsh(at_truth.cov).max() > 10 * np.linalg.eigvalsh(far.cov).max()
+    whole = measure_detection_box(person((2.0, 0.0), pose).box, CAM, pose, WidthObservationConfig())
+    assert not isinstance(whole, EdgeMeasurement)
