@@ -49,23 +49,25 @@ def render_ms(world: World, repeats: int = 40) -> tuple[float, float]:
     return 1000 * float(np.median(rgb_times)), 1000 * float(np.median(seg_times))
 
 
-def pinned_episode(scenario: str, seconds: float, cores: list[int], extra: tuple[str, ...] = ()) -> tuple[dict, list[dict]]:
+def pinned_episode(scenario: str, seconds: float, cores: list[int],
+                   extra: tuple[str, ...] = ()) -> tuple[dict, dict, list[dict]]:
     """Run an episode in a child process pinned to ``cores`` (one render thread per core);
-    its metrics and, for pipeline runs, its frames.csv rows."""
+    its metrics.json, its timing.json and, for pipeline runs, its timing.csv rows."""
     env = dict(os.environ, LP_NUM_THREADS=str(len(cores)), OMP_NUM_THREADS="1")
     with tempfile.TemporaryDirectory() as out:
         args = ["run", scenario, "--seconds", str(seconds), "--out", out, "--quiet", *extra]
         code = "import os, sys; os.sched_setaffinity(0, %r); from mpf.cli import main; sys.exit(main(%r))" % (
             set(cores), args)
         subprocess.run([sys.executable, "-c", code], env=env, check=True, stdout=subprocess.DEVNULL)
-        frames = Path(out) / "frames.csv"
-        rows = list(csv.DictReader(frames.open())) if frames.exists() else []
-        return json.loads((Path(out) / "metrics.json").read_text()), rows
+        stages = Path(out) / "timing.csv"
+        rows = list(csv.DictReader(stages.open())) if stages.exists() else []
+        return (json.loads((Path(out) / "metrics.json").read_text()),
+                json.loads((Path(out) / "timing.json").read_text()), rows)
 
 
 def bench_pipeline(args: argparse.Namespace) -> int:
     """Per-stage ms/frame of the pipeline in a closed-loop episode on one core."""
-    m, rows = pinned_episode(args.scenario, args.seconds, [0], ("--pipeline", args.variant))
+    m, timing, rows = pinned_episode(args.scenario, args.seconds, [0], ("--pipeline", args.variant))
     people = len(load_scenario(args.scenario)[0].people)
     print(f"pipeline {args.variant} on {args.scenario} ({people} people, 640x360), one core, "
           f"torch and render threads 1, {len(rows)} frames:")
@@ -76,7 +78,8 @@ def bench_pipeline(args: argparse.Namespace) -> int:
     per_frame = totals.sum(1)
     print(f"  {'total':<9} median {np.median(per_frame):7.2f} ms   p90 {np.percentile(per_frame, 90):7.2f} ms"
           f"   (target <= 15 ms)")
-    print(f"  episode real-time factor {m['real_time_factor']:.2f}, target_correct_ratio {m['target_correct_ratio']}")
+    print(f"  episode real-time factor {timing['real_time_factor']:.2f}, "
+          f"target_correct_ratio {m['target_correct_ratio']}")
     return 0
 
 
@@ -94,8 +97,8 @@ def bench_command(args: argparse.Namespace) -> int:
     rgb, seg = render_ms(world)
     print(f"render: RGB {rgb:.1f} ms/frame, segmentation {seg:.1f} ms/frame (median of 40)")
     for label, cores in (("1 thread, 1 core ", [0]), ("2 threads, 2 cores", [0, 1])):
-        m, _ = pinned_episode(args.scenario, args.seconds, cores)
-        parts = ", ".join(f"{k} {v:.1f}" for k, v in m["sim_ms_per_frame"].items())
-        print(f"oracle episode, {label}: real-time factor {m['real_time_factor']:.2f} "
-              f"({m['sim_seconds']:.0f} sim s in {m['wall_seconds']:.1f} s; ms/frame: {parts})")
+        m, timing, _ = pinned_episode(args.scenario, args.seconds, cores)
+        parts = ", ".join(f"{k} {v:.1f}" for k, v in timing["sim_ms_per_frame"].items())
+        print(f"oracle episode, {label}: real-time factor {timing['real_time_factor']:.2f} "
+              f"({m['sim_seconds']:.0f} sim s in {timing['wall_seconds']:.1f} s; ms/frame: {parts})")
     return 0

@@ -1,4 +1,9 @@
-"""One closed-loop episode: scenario -> world -> follower -> logs, metrics, video."""
+"""One closed-loop episode: scenario -> world -> follower -> logs, metrics, video.
+
+The logs (groundtruth.csv, frames.csv) and metrics.json depend only on the scenario, the
+seed and the configuration: two runs give the same bytes. Wall-clock figures go to
+timing.csv (per frame) and timing.json (per run) beside them.
+"""
 from __future__ import annotations
 
 import argparse
@@ -6,7 +11,7 @@ import dataclasses
 import math
 import time
 from pathlib import Path
-from typing import Callable, Iterator
+from typing import Callable, Iterator, NamedTuple
 
 import numpy as np
 from tqdm import tqdm
@@ -21,12 +26,12 @@ from mpf.video import draw_pipeline
 from sim.backend import TICK, Capture, SimRobot
 from sim.followers import GuardedDriver, OracleFollower, PipelineFollower, safety_config
 from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
-from sim.pipeline_eval import FRAME_COLUMNS, PipelineMetrics, frame_row
+from sim.pipeline_eval import FRAME_COLUMNS, TIMING_COLUMNS, PipelineMetrics, StageTiming, frame_row, timing_row
 from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.video import Mp4Writer, TopDown, draw_box, draw_text, inset, person_colour
 from sim.world import World
 
-RUN_FILES = ("metrics.json", "groundtruth.csv", "frames.csv", "video.mp4")
+RUN_FILES = ("metrics.json", "timing.json", "groundtruth.csv", "frames.csv", "timing.csv", "video.mp4")
 PERSON_FIELDS = ("x", "y", "yaw", "vx", "vy", "u_tl", "v_tl", "u_br", "v_br", "visible_fraction")
 ROBOT_FIELDS = ("t", "frame", "delivered", "robot_x", "robot_y", "robot_yaw", "robot_v", "robot_w",
                 "odom_x", "odom_y", "odom_yaw", "cmd_v", "cmd_w", "applied_v", "applied_w")
@@ -104,6 +109,15 @@ class VideoOverlay:
         self.writer.close()
 
 
+class EpisodeSummary(NamedTuple):
+    """What an episode wrote: ``metrics`` (metrics.json, deterministic) and ``timing``
+    (timing.json: wall_seconds, real_time_factor, sim_ms_per_frame and, for pipeline
+    runs, the stages' mean ms_per_frame)."""
+
+    metrics: dict
+    timing: dict
+
+
 def prepare_world(scenario_name: str, seconds: float | None, seed: int, overlay: dict | None = None,
                   overlay_name: str = "overlay") -> tuple[Scenario, str, float, World]:
     """The scenario (as loaded, ``overlay`` merged in), its source, the episode's
@@ -157,10 +171,10 @@ def closed_loop(robot: SimRobot, follower, start_after: float,
 def run_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
                 video: bool = False, overwrite: bool = False, progress: bool = True,
                 pipeline: PipelineConfig | None = None, pipeline_name: str | None = None,
-                scenario_overlay: dict | None = None, overlay_name: str = "overlay") -> dict:
+                scenario_overlay: dict | None = None, overlay_name: str = "overlay") -> EpisodeSummary:
     """Run the oracle follower, or ``pipeline`` when given, on a scenario (with
-    ``scenario_overlay`` merged in, e.g. a fault); returns the metrics written to
-    metrics.json. All validation happens before ``out`` is touched."""
+    ``scenario_overlay`` merged in, e.g. a fault); returns what metrics.json and
+    timing.json hold. All validation happens before ``out`` is touched."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance)
     half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
@@ -182,7 +196,9 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     prepare_output(out, overwrite)
     scoring = PipelineMetrics(world.target_index, scenario.detector, scenario.camera.resolution[1])
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
+    stage_timing = StageTiming()
     frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None
+    timing_log = CsvLog(out / "timing.csv", TIMING_COLUMNS) if pipeline is not None else None
     captures: dict[int, Capture] = {}
     bar = sim_progress(duration, progress)
     start = time.perf_counter()
@@ -206,27 +222,35 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
                                                 1.0 / scenario.camera.fps)
                     frames_log.write(frame_row(produced, robot.now(),
                                                world.names[identity] if identity is not None else None))
+                    timing_log.write(timing_row(produced))
+                    stage_timing.on_frame(produced)
                 if overlay is not None:
                     overlay.write(frame, capture, command, produced)
                 bar.update(round(robot.now(), 2) - bar.n)
         finally:
             bar.close()
             robot.close()
-            for closable in (overlay, frames_log):
+            for closable in (overlay, frames_log, timing_log):
                 if closable is not None:
                     closable.close()
     wall = time.perf_counter() - start
     summary = {"scenario": scenario_name, "source": source, "seed": seed,
                "controller": "oracle" if pipeline is None else "pipeline",
                "pipeline": pipeline_name, "sim_seconds": round(world.time, 3),
-               "wall_seconds": round(wall, 3),
-               "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
                **metrics.summary(), **safety.summary(),
                **(scoring.summary() if pipeline is not None else {}),
-               "sim_ms_per_frame": robot.ms_per_frame(), "mujoco_warnings": world.warnings(),
-               "rejected_commands": world.robot.rejected_commands}
+               "mujoco_warnings": world.warnings(), "rejected_commands": world.robot.rejected_commands}
+    timing = {**wall_timing(world.time, wall), "sim_ms_per_frame": robot.ms_per_frame(),
+              **(stage_timing.summary() if pipeline is not None else {})}
     write_json_atomic(out / "metrics.json", summary)
-    return summary
+    write_json_atomic(out / "timing.json", timing)
+    return EpisodeSummary(summary, timing)
+
+
+def wall_timing(sim_seconds: float, wall: float) -> dict:
+    """timing.json's wall_seconds and real_time_factor (sim s per wall s) of a run."""
+    return {"wall_seconds": round(wall, 3),
+            "real_time_factor": round(sim_seconds / wall, 3) if wall > 0 else None}
 
 
 def _score_capture(world: World, metrics: FollowMetrics, capture: Capture) -> None:
@@ -244,6 +268,7 @@ SUMMARY_KEYS = ("scenario", "pipeline", "seed", "sim_seconds", "wall_seconds", "
 
 
 def print_metrics(summary: dict) -> None:
+    """The SUMMARY_KEYS of ``summary`` (metrics and timing merged), one per line."""
     keys = [k for k in SUMMARY_KEYS if k in summary and summary[k] is not None]
     width = max(len(k) for k in keys)
     for key in keys:
@@ -260,11 +285,11 @@ def run_command(args: argparse.Namespace) -> int:
     pipeline = None
     if args.pipeline is not None or args.config is not None:
         pipeline = load_pipeline_config(args.pipeline or "WIDTH_GRR", args.config)
-    summary = run_episode(args.scenario, out, args.seconds, args.seed, args.video, args.overwrite,
-                          progress=not args.quiet, pipeline=pipeline,
-                          pipeline_name=(args.pipeline or "WIDTH_GRR") if pipeline is not None else None)
-    print_metrics(summary)
-    written = ["metrics.json", "groundtruth.csv"] + (["frames.csv"] if pipeline else []) + (
-        ["video.mp4"] if args.video else [])
+    metrics, timing = run_episode(args.scenario, out, args.seconds, args.seed, args.video, args.overwrite,
+                                  progress=not args.quiet, pipeline=pipeline,
+                                  pipeline_name=(args.pipeline or "WIDTH_GRR") if pipeline is not None else None)
+    print_metrics({**metrics, **timing})
+    written = ["metrics.json", "timing.json", "groundtruth.csv"] + (
+        ["frames.csv", "timing.csv"] if pipeline else []) + (["video.mp4"] if args.video else [])
     print("wrote " + ", ".join(f"{out}/{name}" for name in written))
     return 0

@@ -4,6 +4,10 @@ The pipeline's target is identified with the person whose visible box overlaps t
 target track's box most (IoU >= 0.3); the target counts as visible in a frame when the
 simulated detector could find it at all (``sim.detector.model.detectable``: unoccluded
 enough and tall enough), misses and noise aside.
+
+Everything here is a function of sim time and seeded draws, except the stage timings
+(``StageTiming``, ``timing_row``), which are wall clock and go to timing.csv and
+timing.json, never to frames.csv or metrics.json.
 """
 from __future__ import annotations
 
@@ -30,7 +34,8 @@ def identify(box: np.ndarray | None, views: tuple[PersonView, ...]) -> int | Non
 
 @dataclass
 class PipelineMetrics:
-    """Accumulates per delivered frame; ``summary()`` gives the metrics.json keys."""
+    """Accumulates per delivered frame; ``summary()`` gives the metrics.json keys (no
+    wall-clock figure: those are ``StageTiming``'s)."""
 
     target_index: int
     detector: DetectorNoise
@@ -44,7 +49,6 @@ class PipelineMetrics:
     rejected_detections: int = 0
     centre_errors: list[float] = field(default_factory=list)
     distance_errors: list[float] = field(default_factory=list)
-    stage_ms: dict[str, list[float]] = field(default_factory=lambda: {s: [] for s in STAGES})
     _last_identity: int | None = None
     _last_stamp: float | None = None
 
@@ -55,8 +59,6 @@ class PipelineMetrics:
         self._last_stamp = out.stamp
         self.skipped_frames += int(out.skipped is not None)
         self.rejected_detections += out.rejected_detections
-        for stage, ms in out.ms.items():
-            self.stage_ms[stage].append(ms)
         truth = views[self.target_index]
         visible = detectable(truth, self.detector, px_scale(self.image_height))
         target = out.target
@@ -94,14 +96,29 @@ class PipelineMetrics:
             "distance_error_m_median": median(self.distance_errors),
             "skipped_frames": self.skipped_frames,
             "rejected_detections": self.rejected_detections,
-            "ms_per_frame": {s: round(float(np.mean(v)), 3) if v else None for s, v in self.stage_ms.items()},
         }
+
+
+@dataclass
+class StageTiming:
+    """Wall-clock ms of each pipeline stage (mpf.pipeline.STAGES), per delivered frame."""
+
+    stage_ms: dict[str, list[float]] = field(default_factory=lambda: {s: [] for s in STAGES})
+
+    def on_frame(self, out: PipelineOutput) -> None:
+        for stage, ms in out.ms.items():
+            self.stage_ms[stage].append(ms)
+
+    def summary(self) -> dict:
+        """timing.json's ``ms_per_frame``: mean ms per stage (None for a stage never run)."""
+        return {"ms_per_frame": {s: round(float(np.mean(v)), 3) if v else None for s, v in self.stage_ms.items()}}
 
 
 FRAME_COLUMNS = ("t", "t_delivered", "skipped", "state", "target_id", "target_score",
                  "target_u_tl", "target_v_tl", "target_u_br", "target_v_br", "target_x", "target_y",
-                 "target_vx", "target_vy", "target_is", "detections", "tracks", "cmd_v", "cmd_w") + tuple(
-                     f"ms_{s}" for s in STAGES)
+                 "target_vx", "target_vy", "target_is", "detections", "tracks", "cmd_v", "cmd_w")
+TIMING_COLUMNS = ("t",) + tuple(f"ms_{s}" for s in STAGES)
+"""timing.csv: the frame's capture stamp (s, as frames.csv's t) and each stage's wall ms."""
 
 
 def frame_row(out: PipelineOutput, delivered_at: float, identity_name: str | None) -> dict:
@@ -116,5 +133,9 @@ def frame_row(out: PipelineOutput, delivered_at: float, identity_name: str | Non
                     "target_x": float(t.position[0]), "target_y": float(t.position[1]),
                     "target_vx": float(t.velocity[0]), "target_vy": float(t.velocity[1])})
         row.update({f"target_{k}": float(v) for k, v in zip(("u_tl", "v_tl", "u_br", "v_br"), t.box)})
-    row.update({f"ms_{s}": out.ms.get(s) for s in STAGES})
     return row
+
+
+def timing_row(out: PipelineOutput) -> dict:
+    """One timing.csv row: a frame's stage timings (ms; empty for a stage not run)."""
+    return {"t": out.stamp, **{f"ms_{s}": out.ms.get(s) for s in STAGES}}

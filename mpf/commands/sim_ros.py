@@ -17,7 +17,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     pace.add_argument("--rate", type=float, default=1.0, help="sim seconds per wall second (default 1.0)")
     pace.add_argument("--fast", action="store_true", help="run as fast as possible (robot nodes use /clock)")
     parser.add_argument("--seconds", type=float, default=None, help="sim seconds (default: the scenario's)")
-    parser.add_argument("--out", default=None, help="folder for metrics.json, groundtruth.csv, commands.csv")
+    parser.add_argument("--out", default=None,
+                        help="folder for metrics.json, timing.json, groundtruth.csv, commands.csv")
     parser.add_argument("--overwrite", action="store_true", help="replace a previous run in --out")
     parser.add_argument("--compressed", action="store_true",
                         help="also publish the image as jpeg sensor_msgs/CompressedImage")
@@ -44,10 +45,10 @@ def run(args: argparse.Namespace) -> int:
                           "start roscore (or set ROS_MASTER_URI) first")
     from sim.ros_bridge.bridge import run_sim_ros
 
-    s = run_sim_ros(args.scenario, Path(args.out) if args.out else None, args.seconds, args.seed,
-                    None if args.fast else args.rate, args.compressed, args.wait_for_robot,
-                    args.overwrite, progress=not args.quiet)
-    print(f"mpf_sim: {s['sim_seconds']} sim s in {s['wall_seconds']} s ({s['real_time_factor']}x real time), "
+    s, timing = run_sim_ros(args.scenario, Path(args.out) if args.out else None, args.seconds, args.seed,
+                            None if args.fast else args.rate, args.compressed, args.wait_for_robot,
+                            args.overwrite, progress=not args.quiet)
+    print(f"mpf_sim: {s['sim_seconds']} sim s in {timing['wall_seconds']} s ({timing['real_time_factor']}x real time), "
           f"{s['frames_published']} frames published, {s['commands_received']} commands received, "
           f"target_correct_ratio {s['target_correct_ratio']}, collisions {s['collisions']}")
     return 0

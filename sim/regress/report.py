@@ -15,6 +15,8 @@ FAULT_COLUMNS = ("collisions", "approach_violations", "min_person_distance_m", "
                  "blackout_stop_latency_from_start_s", "wrong_person_seconds", "target_correct_ratio",
                  "mean_follow_distance_error_m", "wall_seconds")
 """Columns of a suite with faults (the fault is a column of its own)."""
+TIMED = ("wall_seconds",)
+"""Columns read from the episode's timing.json (wall clock; never checked or baselined)."""
 SHORT = {"target_correct_ratio": "correct", "wrong_person_seconds": "wrong_s",
          "mean_follow_distance_error_m": "dist_err_m", "collisions": "collisions",
          "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s",
@@ -43,9 +45,11 @@ class EpisodeResult:
 
 
 def _cell(result: EpisodeResult, column: str) -> str:
-    if result.outcome.metrics is None:
+    outcome = result.outcome
+    source = outcome.timing if column in TIMED else outcome.metrics
+    if source is None:
         return "-"
-    value = result.outcome.metrics.get(column)
+    value = source.get(column)
     failed = any(c.metric == column and not c.passed for c in result.checks)
     return ("" if value is None else str(value)) + (" !" if failed else "")
 
@@ -93,7 +97,8 @@ def as_json(suite: str, baseline: str, results: list[EpisodeResult], wall: float
             "episodes": [{"scenario": r.outcome.job.scenario, "variant": r.outcome.job.variant,
                           "fault": r.outcome.job.fault, "seed": r.outcome.job.seed, "seconds": r.outcome.job.seconds,
                           "passed": r.passed, "error": r.outcome.error,
-                          "checks": [check(c) for c in r.checks], "metrics": r.outcome.metrics}
+                          "checks": [check(c) for c in r.checks], "metrics": r.outcome.metrics,
+                          "timing": r.outcome.timing}
                          for r in results]}
 
 

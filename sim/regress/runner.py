@@ -21,11 +21,13 @@ WORKER_ENV = {"LP_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 
 @dataclass(frozen=True)
 class Outcome:
-    """A finished episode: its metrics.json, or the one-line error that ended it."""
+    """A finished episode: its metrics.json and timing.json, or the one-line error that
+    ended it."""
 
     job: Job
     metrics: dict | None
     error: str | None
+    timing: dict | None = None
 
 
 def init_worker() -> None:
@@ -44,12 +46,12 @@ def run_job(job: Job, out: Path) -> Outcome:
 
     try:
         pipeline = None if job.variant == ORACLE else variant_config(job.variant)
-        metrics = run_episode(job.scenario, out / "episodes" / job.name, job.seconds, job.seed,
-                              overwrite=True, progress=False, pipeline=pipeline,
-                              pipeline_name=None if pipeline is None else job.variant,
-                              scenario_overlay=json.loads(job.overlay) if job.overlay else None,
-                              overlay_name=f"fault {job.fault}")
-        return Outcome(job, metrics, None)
+        metrics, timing = run_episode(job.scenario, out / "episodes" / job.name, job.seconds, job.seed,
+                                      overwrite=True, progress=False, pipeline=pipeline,
+                                      pipeline_name=None if pipeline is None else job.variant,
+                                      scenario_overlay=json.loads(job.overlay) if job.overlay else None,
+                                      overlay_name=f"fault {job.fault}")
+        return Outcome(job, metrics, None, timing)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is reported, not raised
         message = " ".join(str(exc).split()) or "(no message)"
         return Outcome(job, None, f"{type(exc).__name__}: {message}")

@@ -43,7 +43,8 @@ from mpf.logio import CsvLog, write_json_atomic
 from mpf.types import Command
 from sim.backend import SimRobot
 from sim.detector import OracleDetector
-from sim.episode import _score_capture, groundtruth_columns, groundtruth_row, prepare_world
+from sim.episode import (EpisodeSummary, _score_capture, groundtruth_columns, groundtruth_row, prepare_world,
+                         wall_timing)
 from sim.metrics import FollowMetrics
 from sim.record import gt_box_rows
 from sim.ros_bridge import messages as M
@@ -51,7 +52,7 @@ from sim.ros_bridge.scoring import TargetScoring
 from sim.world import World
 
 NODE_NAME = "mpf_sim"
-OUT_FILES = ("metrics.json", "groundtruth.csv", "commands.csv")
+OUT_FILES = ("metrics.json", "timing.json", "groundtruth.csv", "commands.csv")
 COMMAND_COLUMNS = ("t", "v", "w")
 """commands.csv: arrival sim time (s) and the Twist's linear.x (m/s) and angular.z (rad/s)."""
 FINAL_WAIT = 0.2
@@ -195,10 +196,11 @@ def _prepare_out(out: Path, overwrite: bool) -> None:
 
 def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = None, seed: int = 0,
                 rate: float | None = 1.0, compressed: bool = False, wait_for_robot: float = 0.0,
-                overwrite: bool = False, progress: bool = True) -> dict:
+                overwrite: bool = False, progress: bool = True) -> EpisodeSummary:
     """Run the scenario as a ROS node until its end (or SIGINT/SIGTERM); ``rate`` None
-    runs as fast as possible. With ``out``, writes groundtruth.csv, commands.csv and
-    metrics.json there. Returns the metrics."""
+    runs as fast as possible. With ``out``, writes groundtruth.csv, commands.csv,
+    metrics.json and timing.json (the wall-clock figures) there. Returns what the two
+    summaries hold."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed)
     if out is not None:
         _prepare_out(out, overwrite)
@@ -276,13 +278,13 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
     wall = time.perf_counter() - start
     summary = {"scenario": scenario_name, "source": source, "seed": seed,
                "rate": "fast" if rate is None else rate, "interrupted": stop.is_set(),
-               "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
-               "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
+               "sim_seconds": round(world.time, 3),
                **metrics.summary(), "frames_published": published, **scoring.summary(published),
                "commands_received": received[0], "camera_events": camera_events,
-               "sim_ms_per_frame": robot.ms_per_frame(), "mujoco_warnings": world.warnings(),
-               "rejected_commands": world.robot.rejected_commands}
+               "mujoco_warnings": world.warnings(), "rejected_commands": world.robot.rejected_commands}
+    timing = {**wall_timing(world.time, wall), "sim_ms_per_frame": robot.ms_per_frame()}
     if out is not None:
         write_json_atomic(out / "metrics.json", summary)
+        write_json_atomic(out / "timing.json", timing)
     rospy.signal_shutdown("scenario finished")
-    return summary
+    return EpisodeSummary(summary, timing)

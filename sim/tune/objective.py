@@ -154,7 +154,7 @@ def full_traces(scenario: str, seeds: list[int], config: PipelineConfig,
     with tempfile.TemporaryDirectory(prefix="mpf-tune-") as tmp:
         for seed in seeds:
             out = Path(tmp) / f"seed{seed}"
-            summary = run_episode(scenario, out, seconds, seed, progress=False, pipeline=config)
+            summary = run_episode(scenario, out, seconds, seed, progress=False, pipeline=config).metrics
             traces.append(_read_groundtruth(out / "groundtruth.csv", follow, summary))
     return traces
 

@@ -7,9 +7,10 @@ from mpf.cli import main
 
 
 def run(tmp_path, scenario: str, variant: str) -> dict:
+    """metrics.json of the episode, with timing.json under ``"timing"``."""
     out = tmp_path / f"{scenario}_{variant}"
     assert main(["run", scenario, "--pipeline", variant, "--out", str(out), "--quiet"]) == 0
-    return json.loads((out / "metrics.json").read_text())
+    return {**json.loads((out / "metrics.json").read_text()), "timing": json.loads((out / "timing.json").read_text())}
 
 
 def test_width_grr_follows_the_default_scenario_to_the_end(tmp_path):
@@ -18,7 +19,8 @@ def test_width_grr_follows_the_default_scenario_to_the_end(tmp_path):
     assert m["collisions"] == 0 and m["obstacle_contacts"] == 0
     assert m["mean_follow_distance_error_m"] <= 0.3
     assert m["sim_seconds"] == pytest.approx(36.0)
-    assert set(m["ms_per_frame"]) == {"detect", "features", "track", "reid", "control"}
+    assert set(m["timing"]["ms_per_frame"]) == {"detect", "features", "track", "reid", "control"}
+    assert "ms_per_frame" not in m
 
 
 def test_at_close_range_width_tracking_keeps_the_target_and_height_tracking_loses_it(tmp_path):

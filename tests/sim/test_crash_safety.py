@@ -1,5 +1,5 @@
 """Crash safety: a pipeline episode killed with SIGKILL at a seeded random moment leaves
-its ground-truth and frame logs complete up to at most one sim second before the kill;
+its ground-truth, frame and timing logs complete up to at most one sim second before the kill;
 the next run into the folder refuses or starts clean; summaries are written atomically."""
 import csv
 import io
@@ -87,19 +87,24 @@ def test_a_killed_pipeline_run_keeps_both_logs_and_the_next_run_never_mixes(tmp_
     assert frames and all(len(r) == len(header) for r in frames)
     delivered = [float(r[header.index("t_delivered")]) for r in frames]
     assert delivered == sorted(delivered) and delivered[-1] >= reached - 1.0
-    assert sorted(p.name for p in out.iterdir()) == ["frames.csv", "groundtruth.csv"]  # no metrics.json
+    header, timing = read_log(out / "timing.csv")
+    assert timing and all(len(r) == len(header) for r in timing)
+    stamps = [r[0] for r in frames]
+    assert [r[0] for r in timing] == stamps[:len(timing)] and len(timing) >= len(stamps) - 1  # written in step
+    assert sorted(p.name for p in out.iterdir()) == ["frames.csv", "groundtruth.csv", "timing.csv"]  # no summaries
 
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     err = io.StringIO()
     with redirect_stderr(err), redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.5", "--quiet"]) == 2
     assert re.fullmatch(rf"mpf run: error: {re.escape(str(out))}: holds a previous run "
-                        r"\(groundtruth.csv, frames.csv\); use --overwrite or another --out\n", err.getvalue())
+                        r"\(groundtruth.csv, frames.csv, timing.csv\); use --overwrite or another --out\n",
+                        err.getvalue())
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
     with redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.5", "--quiet", "--overwrite"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json"]  # old frames.csv gone
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]  # old logs gone
     header, rows = read_log(out / "groundtruth.csv")
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["controller"] == "oracle" and metrics["frames"] == len(rows)
@@ -128,7 +133,23 @@ def test_a_summary_write_cut_short_leaves_the_old_file_and_the_next_run_clears_i
     assert "holds a previous run (metrics.json.abc123.tmp)" in err.getvalue()
     with redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.2", "--quiet", "--overwrite"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]
+
+
+def test_leftover_timing_files_alone_count_as_a_previous_run(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    for name in ("timing.csv", "timing.json", "timing.json.k9.tmp"):  # what a run killed late leaves
+        (out / name).write_text("x")
+        err = io.StringIO()
+        with redirect_stderr(err):
+            assert main(["run", "default", "--out", str(out), "--seconds", "0.2", "--quiet"]) == 2
+        assert f"holds a previous run ({name})" in err.getvalue()
+        (out / name).unlink()
+    (out / "timing.csv").write_text("t,ms_detect\n")
+    with redirect_stdout(io.StringIO()):
+        assert main(["run", "default", "--out", str(out), "--seconds", "0.2", "--quiet", "--overwrite"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]
 
 
 SUMMARY_WRITE = re.compile(r"\.write_text\(|\bjson\.dump\(|\byaml\.(safe_)?dump\([^)]*,\s*\w+\)|"

@@ -29,9 +29,12 @@ def test_run_writes_metrics_groundtruth_and_video(tmp_path, capsys):
     out = tmp_path / "out"
     assert run(["default", "--out", out, "--seconds", 2, "--video"]) == 0
     metrics = json.loads((out / "metrics.json").read_text())
-    for key in ("scenario", "seed", "sim_seconds", "wall_seconds", "real_time_factor", "frames",
-                "collisions", "min_person_distance_m", "mean_follow_distance_error_m"):
+    for key in ("scenario", "seed", "sim_seconds", "frames", "collisions", "min_person_distance_m",
+                "mean_follow_distance_error_m"):
         assert key in metrics
+    timing = json.loads((out / "timing.json").read_text())  # the wall clock stays out of metrics.json
+    assert set(timing) == {"wall_seconds", "real_time_factor", "sim_ms_per_frame"} and not set(timing) & set(metrics)
+    assert timing["real_time_factor"] == pytest.approx(metrics["sim_seconds"] / timing["wall_seconds"], rel=0.01)
     assert metrics["sim_seconds"] == pytest.approx(2.0) and metrics["frames"] == 31
     rows = read_rows(out / "groundtruth.csv")
     assert len(rows) == metrics["frames"]
@@ -39,8 +42,10 @@ def test_run_writes_metrics_groundtruth_and_video(tmp_path, capsys):
     assert rows[0]["alice.u_tl"] != "" and rows[0]["bob.u_tl"] == ""  # bob waits out of view
     assert 0.0 < float(rows[0]["alice.visible_fraction"]) <= 1.0
     assert (out / "video.mp4").stat().st_size > 10_000
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json", "video.mp4"]
     printed = capsys.readouterr().out
     assert "mean_follow_distance_error_m" in printed and "real_time_factor" in printed
+    assert f"{out}/timing.json" in printed
 
 
 def test_a_second_run_into_the_same_folder_needs_overwrite(tmp_path, capsys):

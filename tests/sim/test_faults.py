@@ -163,7 +163,7 @@ def test_odometry_drift_turns_the_reported_heading_only(tmp_path):
 def test_blackout_delivers_no_frame_and_the_command_is_zero_within_0_3_s(tmp_path):
     path = write_scene(tmp_path, {"blackouts": [{"at": 1.0, "duration": 1.0}]}, duration=2.6)
     out = tmp_path / "run"
-    metrics = run_episode(path, out, progress=False)  # oracle follower: drives toward ann
+    metrics = run_episode(path, out, progress=False).metrics  # oracle follower: drives toward ann
     with open(out / "groundtruth.csv") as f:
         rows = list(csv.DictReader(f))
     in_window = [r for r in rows if 1.0 <= float(r["t"]) < 2.0 - 1e-9]

@@ -14,6 +14,7 @@ from mpf.configio import ConfigError
 from mpf.cli import build_parser
 from sim.regress import regress_command, run_suite
 from sim.regress.baseline import Threshold, check_episode, load_baseline, updated, write_baseline
+from sim.regress.report import table_rows
 from sim.regress.suites import Job, load_suite
 
 
@@ -102,15 +103,15 @@ def test_random_classifier_scores_fail_the_smoke_suite(tmp_path, capsys, monkeyp
 
 
 def test_offset_tracker_measurements_fail_the_smoke_suite(tmp_path, capsys, monkeypatch):
-    import mpf.tracker.width as width
+    import mpf.tracker.width_model as width_model
 
-    honest = width.measure_box
+    honest = width_model.measure_box
 
     def offset(*args, **kwargs):
         m = honest(*args, **kwargs)
         return dataclasses.replace(m, position=m.position + np.array([1.0, 0.0]))
 
-    monkeypatch.setattr(width, "measure_box", offset)
+    monkeypatch.setattr(width_model, "measure_box", offset)
     lines = failing_lines(tmp_path, capsys)
     assert any("mean_follow_distance_error_m = " in line and "threshold <= " in line for line in lines), lines
 
@@ -133,6 +134,9 @@ def test_an_episode_that_raises_in_a_worker_fails_alone_and_the_report_is_writte
     assert run.failures() == [f"default oracle seed 1: episode failed: {second.outcome.error}"]
     report = json.loads((out / "report.json").read_text())
     assert [e["passed"] for e in report["episodes"]] == [True, False]
+    header, ok, failed = table_rows(run.results)
+    assert float(ok[header.index("wall_s")]) > 0 and failed[header.index("wall_s")] == "-"  # from timing.json
+    assert "wall_seconds" not in report["episodes"][0]["metrics"] and report["episodes"][0]["timing"]["wall_seconds"] > 0
     assert "episode failed: FileExistsError" in (out / "report.md").read_text()
 
 
