@@ -8,7 +8,7 @@ APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libosmesa6 \
                 python3-geometry-msgs python3-nav-msgs python3-tf2-msgs python3-rosgraph-msgs
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test regress setup
+.PHONY: demo test regress regress-faults setup
 setup: $(VENV)/.installed
 
 $(VENV)/.installed: pyproject.toml Makefile
@@ -31,3 +31,6 @@ test: setup
 
 regress: setup
 	$(BIN)/mpf regress --suite default --jobs 2 --out runs/regress --quiet
+
+regress-faults: setup
+	$(BIN)/mpf regress --suite faults_ci --jobs 2 --out runs/faults_ci --quiet

@@ -45,22 +45,32 @@ class WidthTrackerConfig:
 
 
 class WidthFilter:
-    """Constant-velocity Kalman filter of one track (implements ``core.TrackFilter``)."""
+    """Constant-velocity Kalman filter of one track (implements ``core.TrackFilter``).
 
-    def __init__(self, mean: np.ndarray, cov: np.ndarray, motion: MotionConfig):
+    ``edge_continuation`` (s): the longest time without a correction after which an
+    ``EdgeMeasurement`` may still correct the track.
+    """
+
+    def __init__(self, mean: np.ndarray, cov: np.ndarray, motion: MotionConfig, edge_continuation: float):
         self._mean, self._cov, self._motion = mean, cov, motion
+        self._edge_continuation = edge_continuation
+        self._unseen = 0.0  # s since the last correction
 
     def predict(self, dt: float) -> None:
         self._mean, self._cov = kalman.predict(self._mean, self._cov, dt, self._motion)
+        self._unseen += dt
 
     def innovation(self, measurement: GroundMeasurement | EdgeMeasurement) -> Innovation:
+        if isinstance(measurement, EdgeMeasurement) and self._unseen > self._edge_continuation:
+            return Innovation(np.full(2, np.nan), np.eye(2))  # never passes the gate
         z = measurement.at(self._mean[:2])
         return Innovation(*kalman.innovation(self._mean, self._cov, z.position, z.cov))
 
     def correct(self, measurement: GroundMeasurement | EdgeMeasurement) -> None:
         z = measurement.at(self._mean[:2])
         mean, self._cov = kalman.update(self._mean, self._cov, z.position, z.cov)
-        self._mean = measurement.constrain(mean)
+        self._mean = measurement.constrain(self._mean, mean) if isinstance(measurement, EdgeMeasurement) else mean
+        self._unseen = 0.0
 
     def position(self) -> np.ndarray:
         return self._mean[:2]
@@ -79,7 +89,7 @@ class WidthFilter:
 
 
 class WidthModel:
-    """Box -> odom ground measurement; every measured box may start a track."""
+    """Box -> odom ground measurement; every box not cut by the image side may start a track."""
 
     def __init__(self, cfg: WidthTrackerConfig):
         self._cfg = cfg
@@ -92,11 +102,14 @@ class WidthModel:
         return measure_detection_box(box, camera, pose, self._cfg.observation)
 
     def start(self, detection: Detection, measurement: GroundMeasurement | EdgeMeasurement,
-              camera: CameraModel, pose: Pose2D) -> WidthFilter:
-        measurement = measurement.at(None)
+              camera: CameraModel, pose: Pose2D) -> WidthFilter | None:
+        """A filter at a measured position; a box cut by the image side starts none (it
+        bounds her range, it does not measure it)."""
+        if isinstance(measurement, EdgeMeasurement):
+            return None
         mean = np.concatenate([measurement.position, np.zeros(2)])
         cov = block_diag(measurement.cov, np.eye(2) * self._cfg.init_velocity_var)
-        return WidthFilter(mean, cov, self._cfg.motion)
+        return WidthFilter(mean, cov, self._cfg.motion, self._cfg.observation.edge_continuation)
 
 
 class WidthTracker(Tracker):

@@ -67,8 +67,15 @@ class WidthObservationConfig:
             "prediction supplies the range within it (EdgeMeasurement); width: use its width "
             "like any box's (paper); drop: ignore it"))
     side_cut_px: float = field(default=10.0, metadata=dict(
-        doc="a box edge this close to the image's side counts as cut by it (detectors place "
-            "the edges of cut boxes a few pixels either side of it)", unit="px",
+        doc="a box edge within max(side_cut_px, side_cut_share x box width) of the image's side "
+            "counts as cut by it (detectors place the edges of a cut box a few pixels either "
+            "side of it, more the larger the box)", unit="px", range=(0.0, None)))
+    side_cut_share: float = field(default=0.08, metadata=dict(
+        doc="see side_cut_px", range=(0.0, 1.0)))
+    edge_continuation: float = field(default=0.25, metadata=dict(
+        doc="a box cut by the image side only continues a track updated within this long "
+            "(it measures a bearing, so it cannot tell which of several coasting tracks, "
+            "nor where along its ray, a person re-entering the view is)", unit="s",
         range=(0.0, None)))
     min_range: float = field(default=0.5, metadata=dict(
         doc="nearest a person's centre can be to the camera (the robot's body is in the way; "
@@ -90,10 +97,6 @@ class GroundMeasurement:
         """The measurement to fuse given a track's (2,) predicted position: itself."""
         return self
 
-    def constrain(self, state: np.ndarray) -> np.ndarray:
-        """A corrected (4,) state ``[x, y, vx, vy]`` within what was measured: unchanged."""
-        return state
-
 
 @dataclass(frozen=True)
 class EdgeMeasurement:
@@ -103,8 +106,8 @@ class EdgeMeasurement:
     the camera, m, in the ground plane) of at most ``max_range`` (the width range of
     the truncated box) and at least ``min_range``. Given a track's predicted position,
     ``at`` places her on that locus at the predicted range clipped to those bounds: the
-    bearing is measured, the range only where a bound is reached; ``constrain`` then
-    holds the corrected state within the bounds.
+    bearing is measured, the range only where a bound is reached; ``constrain`` gives
+    the track's state after it.
 
     origin : (2,) camera centre in odom (m).  bearing : odom angle of the edge ray (rad).
     side : +1 when the body lies counter-clockwise of the ray (cut at the image's left),
@@ -123,32 +126,35 @@ class EdgeMeasurement:
 
     def at(self, predicted: np.ndarray | None) -> GroundMeasurement:
         """The ground measurement on the locus at ``predicted``'s range (None: the bound)."""
-        lo = min(max(self.min_range, 1.05 * self.radius), self.max_range)
+        lo = self._lower()
         wanted = self.max_range if predicted is None else float(np.hypot(*(predicted - self.origin)))
         d = min(max(wanted, lo), self.max_range)
         bounded = predicted is None or d != wanted
         angle = self.bearing + self.side * math.asin(min(self.radius / d, 1.0))
         radial = np.array([math.cos(angle), math.sin(angle)])
         axes = np.column_stack([radial, [-radial[1], radial[0]]])
-        radial_var = self.bound_radial_var if bounded else self.max_range ** 2
+        radial_var = self.bound_radial_var if bounded else ((self.max_range - lo) / 2) ** 2
         cov = axes @ np.diag([radial_var, d * d * self.bearing_var]) @ axes.T
         return GroundMeasurement(self.origin + d * radial, cov)
 
-    def constrain(self, state: np.ndarray) -> np.ndarray:
-        """The corrected (4,) state ``[x, y, vx, vy]`` projected into the range bounds: a
-        position outside them moves radially onto the nearer bound, and the velocity
-        loses its component carrying it further out (the bearing is observed, the range
-        is not, so a constant-velocity track would otherwise coast through the bound)."""
-        offset = state[:2] - self.origin
-        d = float(np.hypot(*offset))
-        lo = min(max(self.min_range, 1.05 * self.radius), self.max_range)
-        if lo <= d <= self.max_range or d == 0.0:
-            return state
-        radial = offset / d
-        outward = -1.0 if d < lo else 1.0  # the direction in which the bound was crossed
-        speed = float(state[2:] @ radial)
-        velocity = state[2:] - radial * speed if speed * outward > 0 else state[2:]
-        return np.concatenate([self.origin + radial * (lo if d < lo else self.max_range), velocity])
+    def constrain(self, prior: np.ndarray, corrected: np.ndarray) -> np.ndarray:
+        """The (4,) state ``[x, y, vx, vy]`` after this measurement, from the predicted
+        ``prior`` and its Kalman-``corrected`` version, limited to what a bearing observes.
+
+        The position is the locus point at the prior's range, clipped to the bounds
+        (``at``). The velocity takes the correction across the line of sight but keeps
+        the prior's component along it: the range is not observed, so the filter could
+        only change it through its correlations, which, as the locus curves, slow a
+        person walking beside the robot until her track drifts into its path.
+        """
+        position = self.at(prior[:2]).position
+        radial = (position - self.origin) / float(np.hypot(*(position - self.origin)))
+        velocity = corrected[2:] + radial * float((prior[2:] - corrected[2:]) @ radial)
+        return np.concatenate([position, velocity])
+
+    def _lower(self) -> float:
+        """The range's lower bound (m): min_range, at least just off the body's radius."""
+        return min(max(self.min_range, 1.05 * self.radius), self.max_range)
 
 
 def camera_point(box: np.ndarray, camera: CameraModel,
@@ -215,11 +221,12 @@ def measure_detection_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
     """(4,) box -> its measurement under ``cfg.side_cut``: a ``GroundMeasurement``, an
     ``EdgeMeasurement`` for a box cut by one side of the image, or None (dropped)."""
     k = camera.intrinsics
-    cut_left = box[0] <= cfg.side_cut_px
-    cut_right = box[2] >= k.width - cfg.side_cut_px
+    margin = max(cfg.side_cut_px, cfg.side_cut_share * float(box[2] - box[0]))
+    cut_left = box[0] <= margin
+    cut_right = box[2] >= k.width - margin
     if cfg.side_cut == "width" or cut_left == cut_right:  # uncut, or cut on both sides: she is very near
         return measure_box(box, camera, pose, cfg)
-    if cfg.side_cut == "drop":
+    if cfg.side_cut == "drop" or box[2] - box[0] <= margin:  # a sliver has no inner edge
         return None
     bound = measure_box(box, camera, pose, cfg)
     v_c = (float(box[1]) + float(box[3])) / 2

@@ -245,7 +245,7 @@ def test_ids_increase_per_instance_and_reset():
     cfg = WidthTrackerConfig(lifecycle=LifecycleConfig(max_coast_time=0.05))
     first, second = WidthTracker(cfg), WidthTracker(cfg)
     ids = []
-    for i, y in enumerate([0.0, 2.0, 0.0, 2.0]):  # jumps: each detection starts a track
+    for i, y in enumerate([0.0, 1.5, 0.0, 1.5]):  # jumps: each detection starts a track
         tracks = first.update([person((3.0, y), pose)], CAM, odom(stamp=i * 0.1), i * 0.1)
         ids.append([t.id for t in tracks])
     assert ids == [[1], [2], [3], [4]]
@@ -403,3 +403,27 @@ def test_edge_measurement_resolves_on_the_locus_within_its_bounds():
     assert np.linalg.eigvalsh(at_truth.cov).max() > 10 * np.linalg.eigvalsh(far.cov).max()
     whole = measure_detection_box(person((2.0, 0.0), pose).box, CAM, pose, WidthObservationConfig())
     assert not isinstance(whole, EdgeMeasurement)
+
+
+def test_a_box_cut_by_the_image_side_neither_starts_a_track_nor_revives_a_coasting_one():
+    pose = Pose2D(0.0, 0.0, 0.0)
+    cut = person((0.9, 0.45), pose, keypoints=False)
+    assert cut.box[0] == 0.0
+    assert WidthTracker().update([cut], CAM, odom(), 0.0) == []  # no measured range to start from
+    tracker = WidthTracker()
+    for i in range(10):  # tracked in full view, 1.0 m ahead
+        tracker.update([person((1.0, 0.1), pose, keypoints=False)], CAM, odom(stamp=i / 30), i / 30)
+    late = tracker.update([cut], CAM, odom(stamp=0.7), 0.7)  # 0.4 s unseen: beyond edge_continuation
+    assert [t.detection_index for t in late] == [None]
+    soon = WidthTracker()
+    for i in range(10):
+        soon.update([person((1.0, 0.1), pose, keypoints=False)], CAM, odom(stamp=i / 30), i / 30)
+    assert [t.detection_index for t in soon.update([cut], CAM, odom(stamp=0.4), 0.4)] == [0]
+
+
+def test_a_sliver_at_the_image_side_gives_no_measurement():
+    pose, cfg = Pose2D(0.0, 0.0, 0.0), WidthObservationConfig()
+    width = CAM.intrinsics.width
+    assert measure_detection_box(np.array([width - 6.0, 40, width, 300]), CAM, pose, cfg) is None
+    assert isinstance(measure_detection_box(np.array([width - 60.0, 40, width, 300]), CAM, pose, cfg),
+                      EdgeMeasurement)
