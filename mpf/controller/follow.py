@@ -90,6 +90,7 @@ class FollowController:
         self._last = Command.zero()
         self._last_time: float | None = None
         self._last_seen: TargetInBase | None = None
+        self._age = 0.0  # s, age of the latest fresh target estimate
 
     def step(self, now: float, target: TargetInBase | None, others: np.ndarray | None = None) -> Command:
         """Command at time ``now`` (s) given the latest estimate (None: no target) and the
@@ -99,6 +100,7 @@ class FollowController:
         self._last_time = now
         if target is not None and now - target.stamp <= self.cfg.stale_after:
             self._last_seen = target
+            self._age = max(now - target.stamp, 0.0)
             wanted = self._follow(target, dt)
             if others is not None and len(others):
                 wanted = Command(min(wanted.v, self._speed_before(np.asarray(others, dtype=float))), wanted.w)
@@ -119,17 +121,20 @@ class FollowController:
             v += cfg.feedforward * float(target.velocity[0])
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
-        v = min(v, self._stopping_speed(x))
+        v = min(v, self._stopping_speed(x, 0.0, self._age))
         if not cfg.reverse:
             v = max(v, 0.0)
         return Command(v, w)
 
-    def _stopping_speed(self, x: float, closing: float = 0.0) -> float:
+    def _stopping_speed(self, x: float, closing: float = 0.0, delay: float = 0.0) -> float:
         """Fastest forward speed v (m/s) that still stops stop_distance short of something
-        x m ahead coming closer at ``closing`` m/s: v^2 / 2a + closing v / a <= gap."""
-        gap = max(x - self.cfg.stop_distance, 0.0)
+        x m ahead coming closer at ``closing`` m/s, when braking can start only ``delay`` s
+        from now (the age of the estimate: a stop that happened since is not yet seen):
+        v delay + v^2 / 2a + closing (delay + v / a) <= gap."""
+        gap = max(x - self.cfg.stop_distance - closing * delay, 0.0)
         a = self.cfg.max_acc_v
-        return math.sqrt(closing * closing + 2.0 * a * gap) - closing
+        b = a * delay + closing
+        return math.sqrt(b * b + 2.0 * a * gap) - b
 
     def _speed_before(self, others: np.ndarray) -> float:
         """Speed cap (m/s) from the people ahead within ``clearance`` of the centre line
@@ -140,7 +145,7 @@ class FollowController:
             | (np.sign(others[:, 1]) != np.sign(later))
         cap = math.inf
         for x, _, vx, _ in others[(others[:, 0] > 0.0) & in_lane]:
-            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0)))
+            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0), self._age))
         return cap
 
     def _lost(self, now: float) -> Command:

@@ -105,3 +105,15 @@ def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
     gap = 1.5 - cfg.stop_distance
     assert coming == pytest.approx(math.sqrt(1.0 + 2 * cfg.max_acc_v * gap) - 1.0, rel=1e-6)
     assert coming < still
+
+
+def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_seen():
+    cfg, age, dt = FollowConfig(), 0.2, 0.02
+    controller, t, cmd = FollowController(cfg), 0.0, None
+    standing = np.array([[0.8, 0.3, 0.0, 0.0]])
+    while t < 3.0:
+        t += dt
+        cmd = controller.step(t, TargetInBase(t - age, np.array([6.0, 0.0]), np.array([0.8, 0.0])), standing)
+    a, gap = cfg.max_acc_v, 0.8 - cfg.stop_distance
+    assert cmd.v * age + cmd.v ** 2 / (2 * a) == pytest.approx(gap, rel=1e-6)  # stops in time, no sooner
+    assert cmd.v < math.sqrt(2 * a * gap)
