@@ -27,7 +27,8 @@ demo: setup
 	$(BIN)/mpf run default --controller oracle --out runs/demo --video --overwrite
 
 test: setup
-	$(BIN)/python -m pytest -n 2 -q
+	$(BIN)/python -m pytest -n 2 -q -m "not realtime"
+	$(BIN)/python -m pytest -q -p no:xdist -m realtime
 
 regress: setup
 	$(BIN)/mpf regress --suite default --jobs 2 --out runs/regress --quiet

@@ -18,6 +18,8 @@ import sys
 import threading
 from pathlib import Path
 
+import pytest
+
 SECONDS = 25.5
 E_STOP_ON, E_STOP_OFF = 20.0, 20.6
 CAMERA_OFF, CAMERA_ON = 22.5, 23.5
@@ -151,6 +153,7 @@ CHECKS = (check_following, check_e_stop_zeroes_the_command_within_one_timer_peri
           check_sigterm_leaves_a_zero_command_last)
 
 
+@pytest.mark.realtime  # two real-time ROS processes: a busy second test worker starves them
 def test_sim_ros_and_the_robot_node_follow_stop_and_shut_down_safely(ros_env, tmp_path):
     run = run_scenario(ros_env, tmp_path)
     failed = []
