@@ -60,11 +60,11 @@ def groundtruth_row(c: Capture, names: list[str]) -> dict:
     return row
 
 
-def prepare_output(out: Path, overwrite: bool) -> None:
-    """Create ``out``; refuse (or with ``overwrite`` remove) a previous run's files,
+def prepare_output(out: Path, overwrite: bool, files: tuple[str, ...] = RUN_FILES) -> None:
+    """Create ``out``; refuse (or with ``overwrite`` remove) a previous run's ``files``,
     including the temporary file of a summary whose atomic write was cut short."""
-    previous = [f for f in RUN_FILES if (out / f).exists()] + sorted(
-        p.name for f in RUN_FILES for p in out.glob(f"{f}.*.tmp"))
+    previous = [f for f in files if (out / f).exists()] + sorted(
+        p.name for f in files for p in out.glob(f"{f}.*.tmp"))
     if previous and not overwrite:
         raise ConfigError(str(out), "", f"holds a previous run ({', '.join(previous)}); "
                           "use --overwrite or another --out")

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import argparse
 
-from mpf.configio import ConfigError
 
 HELP = "follow a person on a ROS 1 robot: camera + odometry in, /cmd_vel out"
 
@@ -23,16 +22,9 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = load_robot_config(args.config)
     pipeline_cfg = load_pipeline_config(args.pipeline or cfg.pipeline, cfg.pipeline_config)
-    try:
-        import rosgraph
-        import rospy  # noqa: F401
-    except ImportError:
-        raise ConfigError("mpf robot", "", "rospy is not importable: install ROS 1 (Debian: ros-core "
-                          "python3-rospy python3-sensor-msgs python3-geometry-msgs python3-nav-msgs "
-                          "python3-tf2-msgs) and use a venv made with --system-site-packages") from None
-    if not rosgraph.is_master_online():
-        raise ConfigError("mpf robot", "ROS_MASTER_URI", f"no ROS master answers at {rosgraph.get_master_uri()}; "
-                          "start roscore (or set ROS_MASTER_URI) first")
+    from mpf.backends.ros.master import require_master
+
+    require_master("mpf robot")
     from mpf.backends.ros.node import run_node
 
     return run_node(cfg, pipeline_cfg, args.stats)

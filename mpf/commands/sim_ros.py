@@ -33,16 +33,9 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.fast and not (math.isfinite(args.rate) and args.rate > 0):
         raise ConfigError("--rate", "", f"{args.rate!r} is not allowed; need a positive number")
-    try:
-        import rosgraph
-        import rospy  # noqa: F401
-    except ImportError:
-        raise ConfigError("mpf sim-ros", "", "rospy is not importable: install ROS 1 (Debian: ros-core "
-                          "python3-rospy python3-sensor-msgs python3-geometry-msgs python3-nav-msgs "
-                          "python3-tf2-msgs python3-rosgraph-msgs)") from None
-    if not rosgraph.is_master_online():
-        raise ConfigError("mpf sim-ros", "ROS_MASTER_URI", f"no ROS master answers at {rosgraph.get_master_uri()}; "
-                          "start roscore (or set ROS_MASTER_URI) first")
+    from mpf.backends.ros.master import require_master
+
+    require_master("mpf sim-ros")
     from sim.ros_bridge.bridge import run_sim_ros
 
     s, timing = run_sim_ros(args.scenario, Path(args.out) if args.out else None, args.seconds, args.seed,

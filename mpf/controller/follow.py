@@ -90,7 +90,6 @@ class FollowController:
         self._last = Command.zero()
         self._last_time: float | None = None
         self._last_seen: TargetInBase | None = None
-        self._age = 0.0  # s, age of the latest fresh target estimate
 
     def step(self, now: float, target: TargetInBase | None, others: np.ndarray | None = None) -> Command:
         """Command at time ``now`` (s) given the latest estimate (None: no target) and the
@@ -100,10 +99,10 @@ class FollowController:
         self._last_time = now
         if target is not None and now - target.stamp <= self.cfg.stale_after:
             self._last_seen = target
-            self._age = max(now - target.stamp, 0.0)
-            wanted = self._follow(target, dt)
+            age = max(now - target.stamp, 0.0)
+            wanted = self._follow(target, dt, age)
             if others is not None and len(others):
-                wanted = Command(min(wanted.v, self._speed_before(np.asarray(others, dtype=float))), wanted.w)
+                wanted = Command(min(wanted.v, self._speed_before(np.asarray(others, dtype=float), age)), wanted.w)
         else:
             self._distance.reset()
             self._heading.reset()
@@ -111,7 +110,7 @@ class FollowController:
         self._last = self._limit(wanted, dt)
         return self._last
 
-    def _follow(self, target: TargetInBase, dt: float) -> Command:
+    def _follow(self, target: TargetInBase, dt: float, age: float) -> Command:
         cfg = self.cfg
         x, y = float(target.position[0]), float(target.position[1])
         bearing = math.atan2(y, x)
@@ -121,7 +120,7 @@ class FollowController:
             v += cfg.feedforward * float(target.velocity[0])
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
-        v = min(v, self._stopping_speed(x, 0.0, self._age))
+        v = min(v, self._stopping_speed(x, 0.0, age))
         if not cfg.reverse:
             v = max(v, 0.0)
         return Command(v, w)
@@ -136,16 +135,16 @@ class FollowController:
         b = a * delay + closing
         return math.sqrt(b * b + 2.0 * a * gap) - b
 
-    def _speed_before(self, others: np.ndarray) -> float:
+    def _speed_before(self, others: np.ndarray, age: float) -> float:
         """Speed cap (m/s) from the people ahead within ``clearance`` of the centre line
-        now or ``lookahead`` seconds on."""
+        now or ``lookahead`` seconds on, seen in estimates ``age`` s old."""
         cfg = self.cfg
         later = others[:, 1] + others[:, 3] * cfg.lookahead
         in_lane = (np.abs(others[:, 1]) < cfg.clearance) | (np.abs(later) < cfg.clearance) \
             | (np.sign(others[:, 1]) != np.sign(later))
         cap = math.inf
         for x, _, vx, _ in others[(others[:, 0] > 0.0) & in_lane]:
-            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0), self._age))
+            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0), age))
         return cap
 
     def _lost(self, now: float) -> Command:

@@ -69,7 +69,7 @@ class WidthFilter:
     def correct(self, measurement: GroundMeasurement | EdgeMeasurement) -> None:
         z = measurement.at(self._mean[:2])
         mean, self._cov = kalman.update(self._mean, self._cov, z.position, z.cov)
-        self._mean = measurement.constrain(self._mean, mean) if isinstance(measurement, EdgeMeasurement) else mean
+        self._mean = measurement.constrain(self._mean, mean, z) if isinstance(measurement, EdgeMeasurement) else mean
         self._unseen = 0.0
 
     def position(self) -> np.ndarray:

@@ -137,17 +137,17 @@ class EdgeMeasurement:
         cov = axes @ np.diag([radial_var, d * d * self.bearing_var]) @ axes.T
         return GroundMeasurement(self.origin + d * radial, cov)
 
-    def constrain(self, prior: np.ndarray, corrected: np.ndarray) -> np.ndarray:
+    def constrain(self, prior: np.ndarray, corrected: np.ndarray, resolved: GroundMeasurement) -> np.ndarray:
         """The (4,) state ``[x, y, vx, vy]`` after this measurement, from the predicted
         ``prior`` and its Kalman-``corrected`` version, limited to what a bearing observes.
 
-        The position is the locus point at the prior's range, clipped to the bounds
-        (``at``). The velocity takes the correction across the line of sight but keeps
+        The position is ``resolved``'s, the locus point at the prior's range clipped to the
+        bounds (``at(prior)``, which the correction fused). The velocity takes the correction across the line of sight but keeps
         the prior's component along it: the range is not observed, so the filter could
         only change it through its correlations, which, as the locus curves, slow a
         person walking beside the robot until her track drifts into its path.
         """
-        position = self.at(prior[:2]).position
+        position = resolved.position
         radial = (position - self.origin) / float(np.hypot(*(position - self.origin)))
         velocity = corrected[2:] + radial * float((prior[2:] - corrected[2:]) @ radial)
         return np.concatenate([position, velocity])

@@ -38,13 +38,12 @@ from mpf.backends import topics as T
 from mpf.backends.bag.messages import matrix_quaternion, yaw_quaternion
 from mpf.backends.ros.convert import stamp_seconds
 from mpf.camera import OPTICAL_FROM_LINK
-from mpf.configio import ConfigError
 from mpf.logio import CsvLog, write_json_atomic
 from mpf.types import Command
 from sim.backend import SimRobot
 from sim.detector import OracleDetector
-from sim.episode import (EpisodeSummary, _score_capture, groundtruth_columns, groundtruth_row, prepare_world,
-                         wall_timing)
+from sim.episode import (EpisodeSummary, _score_capture, groundtruth_columns, groundtruth_row, prepare_output,
+                         prepare_world, wall_timing)
 from sim.metrics import FollowMetrics
 from sim.record import gt_box_rows
 from sim.ros_bridge import messages as M
@@ -184,16 +183,6 @@ class SimRosBridge:
             sub.unregister()
 
 
-def _prepare_out(out: Path, overwrite: bool) -> None:
-    previous = [f for f in OUT_FILES if (out / f).exists()]
-    if previous and not overwrite:
-        raise ConfigError(str(out), "", f"holds a previous run ({', '.join(previous)}); "
-                          "use --overwrite or another --out")
-    out.mkdir(parents=True, exist_ok=True)
-    for name in previous:
-        (out / name).unlink()
-
-
 def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = None, seed: int = 0,
                 rate: float | None = 1.0, compressed: bool = False, wait_for_robot: float = 0.0,
                 overwrite: bool = False, progress: bool = True) -> EpisodeSummary:
@@ -203,7 +192,7 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
     summaries hold."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed)
     if out is not None:
-        _prepare_out(out, overwrite)
+        prepare_output(out, overwrite, OUT_FILES)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
