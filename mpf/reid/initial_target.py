@@ -11,16 +11,15 @@ from mpf.reid.candidate import Candidate
 class InitialTargetConfig:
     """Which confirmed track becomes the initial target: the closest one that passes.
 
-    Paper: the closest track. Koide: the closest within 2-4 m with |y| < x. The MPF
-    reference code: the closest, skipping tracks with |y| > 0.2 m when several are seen.
+    Paper: the closest track. Koide (``initial_state.cpp``): the closest with
+    x <= imprinting_max_dist (4.0 m) and |y| <= x in base_link. The MPF reference code:
+    the closest, skipping tracks with |y| > 0.2 m when several are seen.
     """
 
-    min_distance: float = field(default=0.0, metadata=dict(
-        doc="nearest acceptable planar distance", unit="m", range=(0.0, None)))
-    max_distance: float | None = field(default=None, metadata=dict(
-        doc="farthest acceptable planar distance (null = no limit)", unit="m", range=(0.0, None)))
+    max_forward: float | None = field(default=None, metadata=dict(
+        doc="farthest acceptable x in base_link (null = no limit)", unit="m", range=(0.0, None)))
     front_cone: bool = field(default=False, metadata=dict(
-        doc="require |y| < x in base_link (within 45 deg of straight ahead)"))
+        doc="require |y| <= x in base_link (within 45 deg of straight ahead)"))
     max_lateral_if_several: float | None = field(default=None, metadata=dict(
         doc="when more than one track is present, skip those with |y| above this (null = off)",
         unit="m", range=(0.0, None)))
@@ -32,9 +31,8 @@ def pick_initial_target(candidates: Sequence[Candidate], cfg: InitialTargetConfi
 
     def acceptable(c: Candidate) -> bool:
         x, y = float(c.position[0]), float(c.position[1])
-        return (c.distance >= cfg.min_distance
-                and (cfg.max_distance is None or c.distance <= cfg.max_distance)
-                and (not cfg.front_cone or abs(y) < x)
+        return ((cfg.max_forward is None or x <= cfg.max_forward)
+                and (not cfg.front_cone or abs(y) <= x)
                 and not (several and cfg.max_lateral_if_several is not None
                          and abs(y) > cfg.max_lateral_if_several))
 

@@ -29,7 +29,7 @@ class ReidConfig:
 
 
 KOIDE_STATE_MACHINE = StateMachineConfig(
-    initial=InitialTargetConfig(min_distance=2.0, max_distance=4.0, front_cone=True),
+    initial=InitialTargetConfig(max_forward=4.0, front_cone=True),
     initial_training_frames=10, switch_threshold=-0.1, update_threshold=0.1,
     id_threshold=0.1, id_frames=5)
 """Koide et al.'s Re-ID logic, on the CCF confidence scale."""

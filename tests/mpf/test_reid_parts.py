@@ -7,6 +7,7 @@ from mpf.reid.boosting import BoostingConfig, OnlineBoosting
 from mpf.reid.candidate import Candidate
 from mpf.reid.ccf import CcfClassifier, CcfConfig
 from mpf.reid.ccf_features import integral_images, rectangle_means
+from mpf.reid.grr import GrrClassifier, GrrConfig
 from mpf.reid.initial_target import InitialTargetConfig, pick_initial_target
 from mpf.reid.naive_bayes import GaussianNaiveBayes
 from mpf.reid.ridge import RidgeConfig, RidgeRegressor
@@ -68,83 +69,110 @@ def rows(rng, n, dim=8):
     return np.concatenate([desc, rng.uniform(0, 1, (n, 3))], axis=1)
 
 
-def test_short_term_set_is_a_fifo_of_half_n():
-    samples = ClassSampleSet(SampleSetConfig(size=16, long_term=False))
+def test_short_term_only_set_is_a_fifo_of_n():
+    """GRR_ST_N keeps the latest N samples per class (the reference's RRClassifier)."""
+    samples = ClassSampleSet(SampleSetConfig(size=16, long_term=False), np.random.default_rng(0))
     data = rows(np.random.default_rng(1), 20)
     for row in data:
         samples.add(row[None])
-    assert len(samples.short_term) == 8
-    np.testing.assert_array_equal(np.stack(samples.short_term), data[-8:])
+    assert len(samples.short_term) == 16
     assert len(samples.long_term) == 0
-    np.testing.assert_array_equal(samples.training_set(np.random.default_rng(0)), data[-8:])
+    np.testing.assert_array_equal(samples.training_set(), data[-16:])
 
 
 def test_long_term_set_holds_at_most_4n_and_drops_the_oldest():
-    samples = ClassSampleSet(SampleSetConfig(size=8, novelty_threshold=0.0))
-    data = rows(np.random.default_rng(2), 50)  # random rows: every one is novel
+    samples = ClassSampleSet(SampleSetConfig(size=8, novelty_threshold=0.0), np.random.default_rng(0))
+    data = rows(np.random.default_rng(2), 50)  # random rows: every one but the first is novel
     for row in data:
         samples.add(row[None])
+    assert len(samples.short_term) == 4
     assert len(samples.long_term) == 32
     np.testing.assert_array_equal(np.stack(samples.long_term), data[-32:])
 
 
-def test_novelty_score_is_the_weighted_mean_difference():
+def test_novelty_score_compares_cues_with_the_references_mean():
     sample = np.array([[1.0, 0.0, 0.5, 0.2, 0.4]])
     refs = np.array([[0.0, 1.0, 0.5, 0.2, 0.4],   # cosine distance 1, same cues
-                     [1.0, 0.0, 0.7, 0.6, 0.0]])  # cosine distance 0, cue differences
+                     [1.0, 0.0, 0.7, 0.6, 0.0]])  # cosine distance 0
     got = novelty_scores(sample, refs, (0.3, 0.2, 0.3, 0.2))
+    # mean cosine distance 0.5; cue means (0.6, 0.4, 0.2): |differences| (0.1, 0.2, 0.2)
     expected = 0.3 * 0.5 + 0.2 * 0.1 + 0.3 * 0.2 + 0.2 * 0.2
     np.testing.assert_allclose(got, [expected])
+    # symmetric spread around the sample: the mean of differences (0.2) would admit it
+    spread = np.array([[1.0, 0.0, 0.3, 0.2, 0.4], [1.0, 0.0, 0.7, 0.2, 0.4]])
+    np.testing.assert_allclose(novelty_scores(sample, spread, (0.3, 0.2, 0.3, 0.2)), [0.0], atol=1e-12)
 
 
 def test_long_term_entry_compares_with_the_last_four_training_samples():
-    cfg = SampleSetConfig(size=16)
-    samples = ClassSampleSet(cfg)
+    samples = ClassSampleSet(SampleSetConfig(size=16), np.random.default_rng(0))
     base = np.zeros(11)
     base[0], base[-3:] = 1.0, (0.5, 0.2, 0.4)
-    samples.add(np.repeat(base[None], 5, axis=0))  # first frame: no reference, all enter
-    assert len(samples.long_term) == 5
-    samples.add(base[None])  # identical to the references: novelty 0
-    assert len(samples.long_term) == 5
+    samples.add(base[None])  # the very first sample has no reference: it does not enter
+    assert len(samples.long_term) == 0
+    samples.add(np.repeat(base[None], 4, axis=0))  # identical to the references: novelty 0
+    assert len(samples.long_term) == 0
     slightly = base.copy()
     slightly[-3] += 0.09  # novelty 0.2 * 0.09 = 0.018 <= 0.02
     samples.add(slightly[None])
-    assert len(samples.long_term) == 5
+    assert len(samples.long_term) == 0
     moved = base.copy()
-    moved[-1] += 0.2  # distance cue differs by 0.2 from all 4 references: novelty >= 0.04
+    moved[-1] += 0.2  # distance cue 0.2 from the references' mean: novelty 0.04
     samples.add(moved[None])
-    assert len(samples.long_term) == 6
-    # the reference is the 4 newest short-term entries: after 4 copies of `moved`,
-    # `moved` is no longer novel, while `base` now is
+    assert len(samples.long_term) == 1
+    # within one frame each sample is compared with those before it: four copies of
+    # `moved` against [base, base, slightly, moved], [base, slightly, moved, moved], ...
+    # score 0.0345, 0.0245, 0.0145, 0: the first two enter
     samples.add(np.repeat(moved[None], 4, axis=0))
-    before = len(samples.long_term)
-    samples.add(moved[None])
-    assert len(samples.long_term) == before
-    samples.add(base[None])
-    assert len(samples.long_term) == before + 1
+    assert len(samples.long_term) == 3
+    samples.add(base[None])  # the last four are all `moved` now: `base` is novel (0.04)
+    assert len(samples.long_term) == 4
 
 
-@pytest.mark.parametrize("oldest_only", [False, True])
-def test_training_set_never_exceeds_n_and_replays_long_term_samples(oldest_only):
-    cfg = SampleSetConfig(size=8, novelty_threshold=0.0, draw_oldest_only=oldest_only)
-    samples = ClassSampleSet(cfg)
+def test_slt_training_set_replays_the_oldest_long_term_entries_at_the_reference_rate():
+    """N = 8: short-term 4; long-term 32; replay int(4 / 28 * min(|LT|, 28)) of the oldest 28."""
+    cfg = SampleSetConfig(size=8, novelty_threshold=0.0)
+    samples = ClassSampleSet(cfg, np.random.default_rng(4))
     data = rows(np.random.default_rng(3), 100)
-    rng = np.random.default_rng(4)
     for k, row in enumerate(data):
         samples.add(row[None])
-        train = samples.training_set(rng)
-        # short-term up to N/2 plus a replay of up to N/2 (every row is novel here, so a
-        # recent row can be in both sets: the reference code's oldest-only draw avoids that)
-        assert len(train) == 2 * min(4, k + 1)
-        np.testing.assert_array_equal(train[-len(samples.short_term):], np.stack(samples.short_term))
-    long_term = np.stack(samples.long_term)
-    pool = long_term[:32 - 4] if oldest_only else long_term
-    drawn = samples.training_set(rng)[:4]
-    assert all(any(np.array_equal(d, p) for p in pool) for d in drawn)
-    if oldest_only:
-        newest = long_term[-4:]
-        draws = np.concatenate([samples.training_set(rng)[:4] for _ in range(50)])
-        assert not any(np.array_equal(d, p) for d in draws for p in newest)
+        lt = len(samples.long_term)
+        replayed = int(4 / 28 * min(lt, 28)) if lt > 4 else 0
+        train = samples.training_set()
+        assert len(train) == replayed + min(4, k + 1)
+        np.testing.assert_array_equal(train[replayed:], np.stack(samples.short_term))
+        oldest = np.stack(samples.long_term)[:28] if lt else np.zeros((0, 11))
+        assert all(any(np.array_equal(d, p) for p in oldest) for d in train[:replayed])
+        assert len({d.tobytes() for d in train[:replayed]}) == replayed  # without replacement
+    assert replayed == 4
+    newest = np.stack(samples.long_term)[-4:]
+    assert not any(np.array_equal(d, p) for d in samples.training_set()[:4] for p in newest)
+
+
+def test_training_set_is_redrawn_only_when_its_class_gets_samples():
+    samples = ClassSampleSet(SampleSetConfig(size=8, novelty_threshold=0.0), np.random.default_rng(5))
+    for row in rows(np.random.default_rng(6), 40):
+        samples.add(row[None])
+    first = samples.training_set()
+    samples.add(np.zeros((0, 11)))
+    np.testing.assert_array_equal(samples.training_set(), first)
+
+
+def test_grr_fits_and_scores_the_descriptor_alone():
+    """Two people with the same descriptor but different box size and distance score alike."""
+    world = np.random.default_rng(7)
+    target_desc, other_desc = rows(world, 2, dim=16)[:, :16]
+    clf = GrrClassifier(GrrConfig(), np.random.default_rng(8))
+    for _ in range(10):
+        frame = [candidate(1, target_desc + 0.01 * world.standard_normal(16), box=(100, 0, 200, 300),
+                           position=(1.0, 0.0)),
+                 candidate(2, other_desc + 0.01 * world.standard_normal(16), box=(300, 60, 340, 160),
+                           position=(5.0, 1.0))]
+        features = clf.features(frame, 360)
+        clf.update(features[:1], features[1:])
+    swapped = [candidate(3, target_desc, box=(300, 60, 340, 160), position=(5.0, 1.0)),
+               candidate(4, other_desc, box=(100, 0, 200, 300), position=(1.0, 0.0))]
+    scores = clf.score(clf.features(swapped, 360))
+    assert scores[0] > 0.8 and scores[1] < 0.2
 
 
 # --- initial target --------------------------------------------------------------------
@@ -157,11 +185,15 @@ def test_initial_target_rules():
     code = InitialTargetConfig(max_lateral_if_several=0.2)
     assert pick_initial_target([far_centre, near_side], code).track_id == 2
     assert pick_initial_target([near_side], code).track_id == 1  # alone: not skipped
-    koide = KOIDE_STATE_MACHINE.initial
-    assert pick_initial_target([near_side, far_centre, farther], koide).track_id == 2
+    koide = KOIDE_STATE_MACHINE.initial  # x <= 4 m and |y| <= x, closest first, no lower bound
+    assert pick_initial_target([near_side, far_centre, farther], koide).track_id == 1
     wide = candidate(4, [1.0], position=(2.2, 2.3))  # |y| > x
     assert pick_initial_target([wide, farther], koide).track_id == 3
-    assert pick_initial_target([near_side], koide) is None
+    diagonal = candidate(5, [1.0], position=(2.0, 2.0))  # |y| = x: accepted
+    assert pick_initial_target([diagonal, farther], koide).track_id == 5
+    beyond = candidate(6, [1.0], position=(4.2, 0.0))  # x > 4 m
+    assert pick_initial_target([beyond], koide) is None
+    assert pick_initial_target([candidate(7, [1.0], position=(0.6, -0.2))], koide).track_id == 7
 
 
 # --- CCF -------------------------------------------------------------------------------

@@ -195,29 +195,30 @@ def test_grr_separates_the_target_from_a_distractor_cluster(similarity):
 
 
 def drift_episode(variant, seed):
-    """Target looks like A (40 frames), drifts to B (60), stays B (40), is occluded (30 frames)
-    and comes back as a new track looking like A again (30 frames); a distractor D is
-    always visible. A, B, D are orthogonal clusters. Returns the outputs of the return."""
+    """Target looks like A (40 frames), drifts to B (60), stays B (80: GRR_ST_64's 64
+    positives are all B then), is occluded (30 frames) and comes back as a new track
+    looking like A again (30 frames); a distractor D is always visible. A, B, D are
+    orthogonal clusters. Returns the outputs of the return."""
     world = np.random.default_rng(100 + seed)
     a, b, d = orthonormal(world, 3)
     sm = build_reid(reid_config_for(variant), np.random.default_rng(seed))
     outs = []
-    for t in range(200):
+    for t in range(240):
         frame = [person(2, draw(world, d), 3.0, 0.8)]
         x = 2.0 + 0.5 * np.sin(t / 7.0)
         if t < 100:
             blend = min(max((t - 40) / 60.0, 0.0), 1.0)
             frame.insert(0, person(1, draw(world, unit((1 - blend) * a + blend * b)), x))
-        elif 140 <= t < 170:
+        elif 180 <= t < 210:
             pass  # occluded
-        elif t >= 170:
+        elif t >= 210:
             frame.insert(0, person(7, draw(world, a), x))
         else:
             frame.insert(0, person(1, draw(world, b), x))
         outs.append(sm.step(frame, 720))
-    assert outs[139].state is ReidState.TRACKING and outs[139].target_id == 1
-    assert all(o.state is ReidState.REID for o in outs[141:170])  # never takes the distractor
-    return outs[170:]
+    assert outs[179].state is ReidState.TRACKING and outs[179].target_id == 1
+    assert all(o.state is ReidState.REID for o in outs[181:210])  # never takes the distractor
+    return outs[210:]
 
 
 @pytest.mark.parametrize("seed", [0, 1])
@@ -256,11 +257,11 @@ def episode(variant, seed):
     return outs
 
 
-@pytest.mark.parametrize("variant", ["GRR_SLT_64", "GRR_ST_32", "CCF_32"])
+@pytest.mark.parametrize("variant", ["GRR_SLT_8", "GRR_ST_32", "CCF_32"])
 def test_same_seed_gives_identical_outputs(variant):
     first, again = episode(variant, 5), episode(variant, 5)
     assert first == again
     assert first[19].state is ReidState.TRACKING and first[-1].target_id == 3  # re-identified
-    if variant != "GRR_ST_32":  # the random parts (long-term draw, boosting) follow the seed
+    if variant != "GRR_ST_32":  # the random parts (long-term draw once |LT| > N/2, boosting) follow the seed
         other = episode(variant, 6)
         assert [o.scores for o in other] != [o.scores for o in first]
