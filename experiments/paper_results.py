@@ -11,6 +11,12 @@ is recorded again; an evaluation (runs/paper/eval/<bag name>/) is reused when it
 the expected variants. The outputs (experiments/results/paper/) use each scene's
 evaluation of its current file, else the newest of an older version (marked in findings.md).
 
+Pixel thresholds: the paper's images are 1280x720, the simulator's 640x360. Precision is
+reported at 50 px of our images (P@50px) and at the paper's 50 px scaled to the evaluated
+image width (P@25px at 640 px, metrics.json's ``paper_threshold_px``); the precision
+verdicts use the scaled one. AP (mean precision over 1..100 px) is not scaled: the paper
+does not define its AP's threshold range.
+
 Seeds: the reported tables use only EVAL_SEEDS (100, 101). Nothing is tuned on them:
 `mpf tune` tunes on seeds 0..K-1 (K <= 100) and holds out 1000.., and the regression suites
 (experiments/regression/suites.yaml) run seeds 0..2.
@@ -28,9 +34,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy.stats import spearmanr
 
 from mpf.evaluation.distance import distance_bins
-from mpf.evaluation.precision import AT_PX, THRESHOLDS_PX
+from mpf.evaluation.precision import AT_PX, PAPER_IMAGE_SIZE, THRESHOLDS_PX, paper_threshold
+from mpf.evaluation.report import P50_KEY, PAPER_KEY
 from mpf.logio import write_text_atomic
 
 PAPER_SCENES = ("corridor1", "corridor2", "lab_corridor", "room")
@@ -40,10 +48,13 @@ ICVS_SCENES = ("corridor_corners", "multi_crossings", "same_clothes", "clothes_c
 """ICVS-2017-style scenarios (precision at 50 px)."""
 CLOSE_RANGE = "close_range"
 DISTANCE_SCENE = "distance_sweep"
-SCENES = (DISTANCE_SCENE, CLOSE_RANGE, "corridor1", "room", "same_clothes", "corridor_corners", "multi_crossings",
-          "clothes_change", "illumination_change", "crowd", "corridor2", "lab_corridor")
+LONG_TERM = "long_term"
+"""The long-term sample scene (close following with only the legs in view beside trouser
+look-alikes, an occlusion of 5 s or more, whole-body reappearance); not a paper analogue."""
+SCENES = (DISTANCE_SCENE, CLOSE_RANGE, "corridor1", "room", LONG_TERM, "same_clothes", "corridor_corners",
+          "multi_crossings", "clothes_change", "illumination_change", "crowd", "corridor2", "lab_corridor")
 """Every scene, in the order they are recorded and evaluated (the findings' scenes first)."""
-assert sorted(SCENES) == sorted((DISTANCE_SCENE, CLOSE_RANGE) + PAPER_SCENES + ICVS_SCENES)
+assert sorted(SCENES) == sorted((DISTANCE_SCENE, CLOSE_RANGE, LONG_TERM) + PAPER_SCENES + ICVS_SCENES)
 
 REID_VARIANTS = ("CCF_16", "CCF_32", "CCF_64", "CCF_128",
                  "GRR_ST_16", "GRR_ST_32", "GRR_ST_64", "GRR_ST_128", "GRR_SLT_64")
@@ -70,6 +81,10 @@ FEET_VISIBLE_M = CAMERA_HEIGHT_M / math.tan(math.radians(HALF_VFOV_DEG))
 """Nearest distance (m) at which a standing person's feet are in view."""
 MARGIN = 5.0
 """Percentage points by which one method must beat another for a finding to count."""
+LONG_TERM_MARGIN = 10.0
+"""AP points (%) by which GRR_SLT_64 must beat GRR_ST_64 on LONG_TERM."""
+KEYS = (P50_KEY, PAPER_KEY, "average_precision")
+"""The per-variant figures the tables show, in column order."""
 
 BAG_DIR = Path("runs/bags")
 EVAL_DIR = Path("runs/paper/eval")
@@ -80,7 +95,7 @@ SETTLE_S = 120.0
 
 def variants_for(scene: str) -> tuple[str, ...]:
     """The variants evaluated on ``scene``."""
-    if scene in PAPER_SCENES:
+    if scene in PAPER_SCENES or scene == LONG_TERM:
         return REID_VARIANTS
     return DISTANCE_VARIANTS if scene == DISTANCE_SCENE else SYSTEM_VARIANTS
 
@@ -148,9 +163,13 @@ def eval_dir(bag: Path) -> Path:
 
 
 def complete(folder: Path, variants: tuple[str, ...]) -> bool:
-    """``folder`` holds an evaluation of exactly ``variants`` with their per-frame scores."""
-    metrics = folder / "metrics.json"
-    return metrics.is_file() and set(json.loads(metrics.read_text())["variants"]) == set(variants) and all(
+    """``folder`` holds an evaluation of exactly ``variants`` with their per-frame scores and
+    the image size (older evaluations without it are redone)."""
+    path = folder / "metrics.json"
+    if not path.is_file():
+        return False
+    metrics = json.loads(path.read_text())
+    return metrics.get("image_size") is not None and set(metrics["variants"]) == set(variants) and all(
         (folder / f"{v}.frames.csv").is_file() for v in variants)
 
 
@@ -309,8 +328,43 @@ def diagnose(scene: str, seed: int, variant: str) -> dict[str, tuple[int, float,
 
 # ---------------------------------------------------------------- tables
 
+AP_NOTE = ("AP: mean precision over the thresholds 1..100 px of the simulated images, not scaled to the paper's "
+           "image size (the paper does not say over which thresholds its AP is taken).")
+
+
 def fmt(v: float | None) -> str:
     return "-" if v is None else f"{v:.1f}"
+
+
+def scene_mean(results: dict[str, SceneResult], scenes: list[str] | tuple[str, ...], variant: str, key: str) -> float:
+    """Mean over ``scenes`` of ``variant``'s ``key`` (%, each scene's mean over seeds)."""
+    return float(np.mean([results[s].mean(variant, key) for s in scenes]))
+
+
+def image_sizes(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> list[tuple[int, int]]:
+    """The distinct (width, height) px of the images of ``scenes``' evaluations."""
+    return sorted({tuple(m["image_size"]) for s in scenes if s in results for m in results[s].metrics.values()})
+
+
+def scaled_px(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> str:
+    """The paper's 50 px scaled to the image width of ``scenes``' evaluations, as a label (px:
+    "25" at 640 px wide, "25/33.1" when the widths differ, "?" without any)."""
+    return "/".join(f"{paper_threshold(w):g}" for w, _ in image_sizes(results, scenes)) or "?"
+
+
+def heads(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> list[str]:
+    """Column headings of the KEYS figures."""
+    w, h = PAPER_IMAGE_SIZE
+    return [f"P@{AT_PX}px", f"P@{scaled_px(results, scenes)}px (= paper's {AT_PX} px at {w}x{h})", "AP"]
+
+
+def precision_note(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> str:
+    """Caption sentence: what the two precision columns of ``scenes`` are."""
+    w, h = PAPER_IMAGE_SIZE
+    sizes = "/".join(f"{a}x{b}" for a, b in image_sizes(results, scenes)) or "-"
+    return (f"P@{AT_PX}px: precision at {AT_PX} px of the simulated {sizes} images; P@{scaled_px(results, scenes)}px: "
+            f"at the paper's {AT_PX} px on its {w}x{h} images scaled to the simulated image width ({AT_PX} px x "
+            f"width / {w}), the threshold to compare with the paper.")
 
 
 def seeds_note(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> str:
@@ -325,11 +379,38 @@ def seeds_note(results: dict[str, SceneResult], scenes: tuple[str, ...]) -> str:
     return note
 
 
+def spearman(a: list[float] | tuple[float, ...], b: list[float] | tuple[float, ...]) -> float | None:
+    """Spearman's rank correlation of two paired sequences (ties get their average rank);
+    None with fewer than 3 pairs or a constant sequence."""
+    if len(a) < 3 or len(set(a)) < 2 or len(set(b)) < 2:
+        return None
+    return float(spearmanr(a, b).statistic)
+
+
+def paper_correlation(results: dict[str, SceneResult]) -> tuple[float | None, int]:
+    """Spearman's rho between the simulated AP (mean over seeds) and PAPER_AP over the cells
+    (REID_VARIANTS x PAPER_SCENES) that are simulated, and how many cells those are."""
+    pairs = [(results[s].mean(v, "average_precision"), PAPER_AP[v][i]) for v in REID_VARIANTS
+             for i, s in enumerate(PAPER_SCENES) if s in results]
+    sim, paper = zip(*[p for p in pairs if p[0] is not None]) if pairs else ((), ())
+    return spearman(sim, paper), len(sim)
+
+
+def correlation_text(results: dict[str, SceneResult]) -> str:
+    """One sentence: the rank correlation of the simulated AP table with the paper's."""
+    rho, n = paper_correlation(results)
+    total = len(REID_VARIANTS) * len(PAPER_SCENES)
+    return (f"Spearman rank correlation between the simulated and the paper's AP over the (Re-ID variant, paper "
+            f"scene) cells: {'-' if rho is None else f'{rho:.2f}'} over {n} of {total} cells"
+            + ("" if n == total else " (the others not recorded yet)")
+            + f"; `{LONG_TERM}` is not a paper scene and is left out.")
+
+
 def reid_table(results: dict[str, SceneResult]) -> str:
     """Markdown: average precision (%) per variant and paper analogue, sim next to paper."""
     head = "| method | " + " | ".join(f"{s} sim | paper" for s in PAPER_SCENES) + " | mean sim | mean paper |"
     lines = ["Average precision (%) of the Re-ID variants on the paper analogues, open-loop on the recorded "
-             f"bags ({seeds_note(results, PAPER_SCENES)}); `-` = scene not recorded yet.", "",
+             f"bags ({seeds_note(results, PAPER_SCENES)}); `-` = scene not recorded yet. {AP_NOTE}", "",
              head, "|---|" + "---:|---:|" * (len(PAPER_SCENES) + 1)]
     for v in REID_VARIANTS:
         sim = [results[s].mean(v, "average_precision") if s in results else None for s in PAPER_SCENES]
@@ -339,37 +420,50 @@ def reid_table(results: dict[str, SceneResult]) -> str:
         mean_paper = np.mean([b for a, b in zip(sim, paper) if a is not None]) if have else None
         lines.append(f"| {v} | " + " | ".join(cells) + f" | {fmt(np.mean(have) if have else None)} | "
                      f"{fmt(mean_paper)} |")
-    return "\n".join(lines) + "\n\nmean paper = the paper's mean over the same recorded scenes.\n"
+    return "\n".join(lines) + ("\n\nmean paper = the paper's mean over the same recorded scenes.\n\n"
+                               f"{correlation_text(results)}\n")
 
 
 def icvs_table(results: dict[str, SceneResult]) -> str:
-    """Markdown: precision at 50 px and AP (%) of the three systems per ICVS-style scene,
-    their mean, the paper's ICVS figures, and close_range apart."""
-    head = "| scene | " + " | ".join(f"{v} P@50" for v in SYSTEM_VARIANTS) + " | " + \
-        " | ".join(f"{v} AP" for v in SYSTEM_VARIANTS) + " | frames |"
-    lines = [f"Precision at {AT_PX} px and average precision (%), open-loop on the recorded bags "
-             f"({seeds_note(results, ICVS_SCENES + (CLOSE_RANGE,))}).", "", head,
-             "|---|" + "---:|" * (2 * len(SYSTEM_VARIANTS) + 1)]
+    """Markdown: the KEYS figures (%) of the three systems per ICVS-style scene, their mean,
+    the paper's ICVS figures, and close_range apart."""
+    scenes = ICVS_SCENES + (CLOSE_RANGE,)
+    head = "| scene | " + " | ".join(f"{v} {h}" for v in SYSTEM_VARIANTS for h in heads(results, scenes))
+    head += " | frames |"
+    lines = [f"Precision and average precision (%), open-loop on the recorded bags ({seeds_note(results, scenes)}). "
+             f"{precision_note(results, scenes)} {AP_NOTE}", "", head,
+             "|---|" + "---:|" * (len(KEYS) * len(SYSTEM_VARIANTS) + 1)]
 
-    def row(name: str, r: SceneResult) -> str:
-        frames = sum(m["frames"] for m in r.metrics.values())
-        return (f"| {name} | " + " | ".join(fmt(r.mean(v, f"precision_at_{AT_PX}px")) for v in SYSTEM_VARIANTS)
-                + " | " + " | ".join(fmt(r.mean(v, "average_precision")) for v in SYSTEM_VARIANTS)
-                + f" | {frames} |")
+    def line(name: str, values: list[float | None], frames: str = "") -> str:
+        return f"| {name} | " + " | ".join(map(fmt, values)) + f" | {frames} |"
+
+    def scene_line(name: str, r: SceneResult) -> str:
+        return line(name, [r.mean(v, k) for v in SYSTEM_VARIANTS for k in KEYS],
+                    str(sum(m["frames"] for m in r.metrics.values())))
     icvs = [s for s in ICVS_SCENES if s in results]
-    lines += [row(s, results[s]) for s in icvs]
+    lines += [scene_line(s, results[s]) for s in icvs]
     if icvs:
-        lines.append("| **mean (ICVS-style)** | " + " | ".join(
-            fmt(np.mean([results[s].mean(v, f"precision_at_{AT_PX}px") for s in icvs])) for v in SYSTEM_VARIANTS)
-            + " | " + " | ".join(fmt(np.mean([results[s].mean(v, "average_precision") for s in icvs]))
-                                 for v in SYSTEM_VARIANTS) + " | |")
-    lines.append("| paper (ICVS 2017, 11 sequences) | " + " | ".join(f"{PAPER_P50[v]:.1f}" for v in SYSTEM_VARIANTS)
-                 + " | " + " | ".join("-" for _ in SYSTEM_VARIANTS) + " | |")
+        lines.append(line("**mean (ICVS-style)**", [scene_mean(results, icvs, v, k) for v in SYSTEM_VARIANTS
+                                                    for k in KEYS]))
+    lines.append(line(f"paper (ICVS 2017, 11 sequences; {AT_PX} px at {PAPER_IMAGE_SIZE[0]}x{PAPER_IMAGE_SIZE[1]})",
+                      [PAPER_P50[v] if k == PAPER_KEY else None for v in SYSTEM_VARIANTS for k in KEYS]))
     if CLOSE_RANGE in results:
-        lines.append(row(f"{CLOSE_RANGE} (not ICVS; the close-range case)", results[CLOSE_RANGE]))
+        lines.append(scene_line(f"{CLOSE_RANGE} (not ICVS; the close-range case)", results[CLOSE_RANGE]))
     missing = [s for s in ICVS_SCENES if s not in results]
     if missing:
         lines += ["", f"Not recorded yet: {', '.join(missing)}."]
+    return "\n".join(lines) + "\n"
+
+
+def long_term_table(results: dict[str, SceneResult]) -> str:
+    """Markdown: the KEYS figures (%) of the Re-ID variants on LONG_TERM."""
+    r, scenes = results.get(LONG_TERM), (LONG_TERM,)
+    lines = [f"The Re-ID variants on `{LONG_TERM}` (long-term samples; not a paper scene), open-loop on the recorded "
+             f"bags ({seeds_note(results, scenes)}). {precision_note(results, scenes)} {AP_NOTE}", "",
+             "| method | " + " | ".join(heads(results, scenes)) + " |", "|---|" + "---:|" * len(KEYS)]
+    lines += [f"| {v} | " + " | ".join(fmt(r and r.mean(v, k)) for k in KEYS) + " |" for v in REID_VARIANTS]
+    if r is None:
+        lines += ["", f"Not recorded yet (sim/scenes/{LONG_TERM}.yaml)."]
     return "\n".join(lines) + "\n"
 
 
@@ -408,12 +502,14 @@ def _save(plt, fig, path: Path) -> None:
 
 def plot_curves(path: Path, results: dict[str, SceneResult]) -> None:
     """Precision (%) against threshold (px) of the three systems (mean over seeds; legend:
-    P@50): a panel with the mean over the ICVS-style scenes, one per scene, close_range."""
+    P@50; dashed line: the paper's 50 px scaled to the image width): a panel with the mean
+    over the ICVS-style scenes, one per scene, close_range."""
     icvs = [s for s in ICVS_SCENES if s in results]
     panels = {s: {v: results[s].curve(v) for v in SYSTEM_VARIANTS} for s in icvs + [CLOSE_RANGE] if s in results}
     if icvs:
         panels = {"mean (ICVS-style)": {v: np.mean([results[s].curve(v) for s in icvs], axis=0)
                                         for v in SYSTEM_VARIANTS}} | panels
+    scaled = [paper_threshold(w) for w, _ in image_sizes(results, ICVS_SCENES + (CLOSE_RANGE,))]
     cols = 3
     rows = max(1, math.ceil(len(panels) / cols))
     plt, fig, axes = _figure(rows, cols, figsize=(4 * cols, 3.2 * rows), dpi=90, squeeze=False)
@@ -424,36 +520,45 @@ def plot_curves(path: Path, results: dict[str, SceneResult]) -> None:
             if c is not None:
                 ax.plot(THRESHOLDS_PX, 100 * c, label=f"{v} ({100 * c[AT_PX]:.1f})")
         ax.axvline(AT_PX, color="grey", lw=0.8, ls=":")
+        for t in scaled:
+            ax.axvline(t, color="grey", lw=0.8, ls="--")
         ax.set(title=title, xlim=(0, 100), ylim=(0, 101), xlabel="threshold (px)", ylabel="precision (%)")
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right", fontsize=7)
+        ax.legend(loc="lower right", fontsize=7, title_fontsize=7,
+                  title=f"(P@{AT_PX}px); dashed: the paper's {AT_PX} px")
     _save(plt, fig, path)
 
 
 def plot_bars(path: Path, results: dict[str, SceneResult]) -> None:
-    """Precision (%) at 50 px of the three systems per scene, their ICVS-style mean,
-    and the paper's ICVS figures."""
+    """Precision (%) of the three systems per scene, their ICVS-style mean and close_range:
+    at 50 px (top) and at the paper's 50 px scaled to the image width (bottom, beside the
+    paper's ICVS figures)."""
     icvs = [s for s in ICVS_SCENES if s in results]
-    groups = icvs + (["mean"] if icvs else []) + ["paper"] + ([CLOSE_RANGE] if CLOSE_RANGE in results else [])
-    key = f"precision_at_{AT_PX}px"
+    head = icvs + (["mean"] if icvs else [])
+    tail = [CLOSE_RANGE] if CLOSE_RANGE in results else []
+    w, h = PAPER_IMAGE_SIZE
+    panels = [(P50_KEY, head + tail, f"at {AT_PX} px"), (PAPER_KEY, head + ["paper"] + tail,
+              f"at {scaled_px(results, ICVS_SCENES + (CLOSE_RANGE,))} px (= paper's {AT_PX} px at {w}x{h})")]
 
-    def value(group: str, v: str) -> float:
+    def value(group: str, v: str, key: str) -> float:
         if group == "paper":
             return PAPER_P50[v]
         if group == "mean":
-            return float(np.mean([results[s].mean(v, key) for s in icvs]))
+            return scene_mean(results, icvs, v, key)
         return results[group].mean(v, key) or 0.0
-    plt, fig, ax = _figure(figsize=(max(6, 1.3 * len(groups)), 4), dpi=90)
+    plt, fig, axes = _figure(2, 1, figsize=(max(6, 1.3 * len(panels[1][1])), 7), dpi=90)
     width = 0.8 / len(SYSTEM_VARIANTS)
-    x = np.arange(len(groups))
-    for i, v in enumerate(SYSTEM_VARIANTS):
-        bars = ax.bar(x + (i - 1) * width, [value(g, v) for g in groups], width, label=v)
-        ax.bar_label(bars, fmt="%.0f", fontsize=6)
     labels = {"mean": "mean (ICVS-style)", "paper": "paper (ICVS 2017)"}
-    ax.set_xticks(x, [labels.get(g, g) for g in groups], rotation=25, ha="right", fontsize=8)
-    ax.set(ylabel=f"precision at {AT_PX} px (%)", ylim=(0, 105))
-    ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(SYSTEM_VARIANTS), frameon=False)
+    for ax, (key, groups, title) in zip(axes, panels):
+        x = np.arange(len(groups))
+        for i, v in enumerate(SYSTEM_VARIANTS):
+            bars = ax.bar(x + (i - 1) * width, [value(g, v, key) for g in groups], width, label=v)
+            ax.bar_label(bars, fmt="%.0f", fontsize=6)
+        ax.set_xticks(x, [labels.get(g, g) for g in groups], rotation=25, ha="right", fontsize=8)
+        ax.set(ylabel="precision (%)", ylim=(0, 105), title=title)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.1), ncol=len(SYSTEM_VARIANTS),
+                   frameon=False)
     _save(plt, fig, path)
 
 
@@ -501,18 +606,29 @@ def outcome_text(results: dict[str, SceneResult], scene: str, variant: str) -> s
             f"{100 * b['false'] / n:.0f} % a target reported while she is out of view; timeline `{timeline(rows)}`")
 
 
+def quote(results: dict[str, SceneResult], scenes: list[str] | tuple[str, ...], variants: tuple[str, ...]) -> str:
+    """Precision (%) of ``variants`` at the paper's 50 px scaled, then at 50 px (mean over ``scenes``)."""
+    def part(key: str) -> str:
+        return ", ".join(f"{v} {scene_mean(results, scenes, v, key):.1f} %" for v in variants)
+    return (f"precision at the paper's {AT_PX} px (P@{scaled_px(results, tuple(scenes))}px here) {part(PAPER_KEY)}; "
+            f"P@{AT_PX}px {part(P50_KEY)}")
+
+
 def findings(results: dict[str, SceneResult]) -> str:
     """The paper's findings, each with a verdict, the figures and the frame outcomes."""
-    key = f"precision_at_{AT_PX}px"
+    key = PAPER_KEY
     lines = ["# Which of the paper's findings reproduce in simulation", "",
              f"Open-loop `mpf evaluate` on bags recorded with `mpf record` (oracle follower), "
              f"{seeds_note(results, SCENES)}; only evaluation seeds {', '.join(map(str, EVAL_SEEDS))} are used "
              "(tuning uses 0..99 and 1000..; regression 0..2). A method "
-             f"'beats' another when it is at least {MARGIN:.0f} percentage points better. Frame outcomes are at "
-             f"{AT_PX} px; a timeline has one letter per slice of the frames, the worst outcome in it: o right, "
-             "x a box more than 50 px off, f a target reported while she is out of view, m target in view but "
-             "none reported.", "", "Bags (scene-seed-digest of the scene file; * = an older version of the "
-             "scene file than the one in sim/scenes/ now): " + ", ".join(
+             f"'beats' another when it is at least {MARGIN:.0f} percentage points better. Precision verdicts use "
+             f"the paper's {AT_PX} px (on its {'x'.join(map(str, PAPER_IMAGE_SIZE))} images) scaled to the "
+             f"simulated image width, P@{scaled_px(results, SCENES)}px, with P@{AT_PX}px beside; AP is over "
+             f"1..100 px, not scaled. Frame outcomes are at {AT_PX} px (not scaled); a timeline has one letter per "
+             "slice of the frames, the worst outcome in it: o right, x a box more than 50 px off, f a target "
+             "reported while she is out of view, m target in view but none reported.", "",
+             "Bags (scene-seed-digest of the scene file; * = an older version of the scene file than the one in "
+             "sim/scenes/ now): " + ", ".join(
                  f"`{m['bag'].rsplit('/', 1)[-1].removesuffix('.bag')}`" + ("*" if seed in r.older else "")
                  for r in results.values() for seed, m in r.metrics.items()) + ".", ""]
 
@@ -521,8 +637,9 @@ def findings(results: dict[str, SceneResult]) -> str:
         r = results[CLOSE_RANGE]
         w, c, h = (r.mean(v, key) for v in ("WIDTH_GRR", "WIDTH_CCF", "HEIGHT_CCF"))
         ok = w - h >= MARGIN and c - h >= MARGIN
-        lines += [f"{verdict(ok)} on `{CLOSE_RANGE}`: precision at {AT_PX} px WIDTH_GRR {w:.1f} %, WIDTH_CCF "
-                  f"{c:.1f} %, HEIGHT_CCF {h:.1f} %.", "", f"- {outcome_text(results, CLOSE_RANGE, 'HEIGHT_CCF')}.",
+        lines += [f"{verdict(ok)} on `{CLOSE_RANGE}`: "
+                  f"{quote(results, (CLOSE_RANGE,), ('WIDTH_GRR', 'WIDTH_CCF', 'HEIGHT_CCF'))}.", "",
+                  f"- {outcome_text(results, CLOSE_RANGE, 'HEIGHT_CCF')}.",
                   f"- {outcome_text(results, CLOSE_RANGE, 'WIDTH_GRR')}."]
     else:
         lines.append(verdict(None) + f" (`{CLOSE_RANGE}` not evaluated).")
@@ -553,7 +670,7 @@ def findings(results: dict[str, SceneResult]) -> str:
             else:
                 ccf = results[s].mean("WIDTH_CCF", key)
                 grr = results[s].mean("WIDTH_GRR", key)
-                parts.append(f"`same_clothes` precision at {AT_PX} px WIDTH_CCF {ccf:.1f} % vs WIDTH_GRR {grr:.1f} %")
+                parts.append(f"`same_clothes` {quote(results, (s,), ('WIDTH_CCF', 'WIDTH_GRR'))}")
             oks.append(grr - ccf >= MARGIN)
         lines.append(f"{overall(oks)}: " + "; ".join(parts) + ".")
         lines += [""] + [f"- {outcome_text(results, s, v)}." for s in alike for v in (
@@ -594,11 +711,11 @@ def findings(results: dict[str, SceneResult]) -> str:
     else:
         lines.append(verdict(None) + f" (`{DISTANCE_SCENE}` not evaluated).")
 
-    lines += ["", f"## 5. Precision at {AT_PX} px on the ICVS-style scenes (paper: WIDTH_GRR 97.3 > WIDTH_CCF 96.2 > "
-              "HEIGHT_CCF 92.0)", ""]
+    lines += ["", f"## 5. Precision at the paper's {AT_PX} px on the ICVS-style scenes (paper: WIDTH_GRR 97.3 > "
+              "WIDTH_CCF 96.2 > HEIGHT_CCF 92.0)", ""]
     icvs = [s for s in ICVS_SCENES if s in results]
     if icvs:
-        means = {v: float(np.mean([results[s].mean(v, key) for s in icvs])) for v in SYSTEM_VARIANTS}
+        means = {v: scene_mean(results, icvs, v, key) for v in SYSTEM_VARIANTS}
         order = sorted(means, key=means.get, reverse=True)
         ranked = order == ["WIDTH_GRR", "WIDTH_CCF", "HEIGHT_CCF"]
         close = {v: abs(means[v] - PAPER_P50[v]) < MARGIN for v in SYSTEM_VARIANTS}
@@ -607,7 +724,7 @@ def findings(results: dict[str, SceneResult]) -> str:
             + ("reproduces for every system" if all(close.values()) else
                f"reproduces for {', '.join(v for v in SYSTEM_VARIANTS if close[v]) or 'none'} only")
             + f" (within {MARGIN:.0f} points of the paper). Mean over {', '.join(icvs)}: "
-            + ", ".join(f"{v} {means[v]:.1f} %" for v in SYSTEM_VARIANTS) + ". Tables: icvs_precision.md, plots: "
+            + quote(results, icvs, SYSTEM_VARIANTS) + ". Tables: icvs_precision.md, plots: "
             "precision_curves.png, precision_50px.png.")
         spans = []
         for s in icvs:
@@ -621,6 +738,20 @@ def findings(results: dict[str, SceneResult]) -> str:
         lines += [""] + [f"- {outcome_text(results, s, v)}." for s in icvs for v in SYSTEM_VARIANTS]
     else:
         lines.append(verdict(None) + " (no ICVS-style scene evaluated).")
+
+    lines += ["", f"## 6. Long-term samples: GRR_SLT_64 beats GRR_ST_64 by at least {LONG_TERM_MARGIN:.0f} AP on "
+              f"`{LONG_TERM}`", ""]
+    if LONG_TERM in results:
+        slt, st = (results[LONG_TERM].mean(v, "average_precision") for v in ("GRR_SLT_64", "GRR_ST_64"))
+        lines += [f"{verdict(slt - st >= LONG_TERM_MARGIN)}: AP GRR_SLT_64 {slt:.1f} % vs GRR_ST_64 {st:.1f} % "
+                  f"({slt - st:+.1f}); {quote(results, (LONG_TERM,), ('GRR_SLT_64', 'GRR_ST_64'))}. Every Re-ID "
+                  "variant: long_term.md.", ""] + [f"- {outcome_text(results, LONG_TERM, v)}."
+                                                  for v in ("GRR_ST_64", "GRR_SLT_64")]
+    else:
+        lines.append(verdict(None) + f" (`{LONG_TERM}` not evaluated).")
+
+    lines += ["", "## 7. The Re-ID table as a whole (rank correlation with the paper)", "", correlation_text(results)
+              + " Table: reid_table.md."]
     return "\n".join(lines) + "\n"
 
 
@@ -639,6 +770,7 @@ def write_outputs(results: dict[str, SceneResult], out: Path = OUT_DIR) -> list[
     d = results.get(DISTANCE_SCENE)
     errors = {v: distance_errors(d.frames.get(v, [])) for v in DISTANCE_VARIANTS} if d else {}
     files = {"reid_table.md": reid_table(results), "icvs_precision.md": icvs_table(results),
+             "long_term.md": long_term_table(results),
              "distance_bins.md": distance_table(errors, seeds_note(results, (DISTANCE_SCENE,)).replace(
                  "mean over seeds", "frames of all seeds pooled")),
              "findings.md": findings(results) + why_section(out)}
@@ -687,8 +819,10 @@ def main(argv: list[str] | None = None) -> int:
                 if "evaluate" in steps:
                     work += evaluate_pending((scene,), (seed,))
         if "write" in steps and (work or first):
-            for path in write_outputs(load_results(SCENES, EVAL_SEEDS)):
+            results = load_results(SCENES, EVAL_SEEDS)
+            for path in write_outputs(results):
                 log(f"wrote {path}")
+            log(correlation_text(results))
         first = False
         if time.time() >= deadline:
             return 0

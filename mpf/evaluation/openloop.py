@@ -103,8 +103,9 @@ class SharedAppearance:
 
 def run_variants(frames: Iterable[BagFrame], variants: dict[str, PipelineConfig], detect: FrameDetections,
                  seed: int = 0, on_frame: Callable[[BagFrame, dict[str, PipelineOutput]], None] | None = None,
-                 ) -> tuple[dict[str, VariantRun], list[float]]:
-    """Run every variant over ``frames``; returns the runs and the detector's ms per frame.
+                 ) -> tuple[dict[str, VariantRun], list[float], tuple[int, int] | None]:
+    """Run every variant over ``frames``; returns the runs, the detector's ms per frame and
+    the (width, height) px of the first frame's image (None without frames).
 
     ``on_frame`` sees each frame with every variant's output (for a video).
     """
@@ -115,7 +116,9 @@ def run_variants(frames: Iterable[BagFrame], variants: dict[str, PipelineConfig]
     for run in runs.values():
         shared.attach(run.pipeline)
     detect_ms: list[float] = []
+    size = None
     for bag_frame in frames:
+        size = size or bag_frame.frame.image.shape[1::-1]
         shared.new_frame()
         start = time.perf_counter()
         current = detect(bag_frame)
@@ -128,4 +131,4 @@ def run_variants(frames: Iterable[BagFrame], variants: dict[str, PipelineConfig]
             outputs[name] = out
         if on_frame is not None:
             on_frame(bag_frame, outputs)
-    return runs, detect_ms
+    return runs, detect_ms, None if size is None else (int(size[0]), int(size[1]))

@@ -9,7 +9,12 @@ Per frame the centre error is
 - zero (correct at every threshold) when the target is not in view and none is reported.
 The curve is evaluated at the integer thresholds 0..100 px (error <= threshold). The
 paper does not define its "average precision"; ours is the mean of the curve over the
-thresholds 1..100 px (the area under the curve, normalised), in [0, 1].
+thresholds 1..100 px of the evaluated image (the area under the curve, normalised), in
+[0, 1], not scaled to the image size: with no defined range in the paper there is none to
+scale (1..100 px at 640 px wide is 2..200 px at the paper's 1280).
+
+The paper's thresholds are pixels of its 1280x720 images (PAPER_IMAGE_SIZE); at another
+image width the same share of the image is ``paper_threshold(width)`` px (25 px at 640).
 """
 from __future__ import annotations
 
@@ -20,7 +25,14 @@ import numpy as np
 THRESHOLDS_PX = np.arange(0, 101)
 """Thresholds of the precision curve (px)."""
 AT_PX = 50
-"""The threshold the paper reports precision at (px)."""
+"""The threshold the paper reports precision at (px; of its 1280x720 images, see paper_threshold)."""
+PAPER_IMAGE_SIZE = (1280, 720)
+"""Width and height (px) of the paper's images."""
+
+
+def paper_threshold(width: int) -> float:
+    """AT_PX scaled from the paper's image width to an image ``width`` px wide (px)."""
+    return AT_PX * width / PAPER_IMAGE_SIZE[0]
 
 
 def centre(box: np.ndarray) -> np.ndarray:

@@ -4,7 +4,9 @@ Per variant: ``VARIANT.txt``, the follow-up work's result format, one line per f
 the image topic ``idx x1 y1 w h`` (top-left corner, width, height, px, one decimal;
 ``idx 0 0 0 0`` when no target is reported or the frame was unreadable); the per-frame
 scores in ``VARIANT.frames.csv`` (FRAME_COLUMNS); the metrics in ``metrics.json``
-(atomic); the precision curves of all variants in ``precision.png``.
+(atomic; ``image_size`` [width, height] px and ``paper_threshold_px``, the paper's 50 px
+scaled to that width, at the top, P50_KEY and PAPER_KEY per variant); the precision
+curves of all variants in ``precision.png``.
 """
 from __future__ import annotations
 
@@ -16,7 +18,8 @@ import numpy as np
 
 from mpf.evaluation.distance import bin_summary, distance_bins
 from mpf.evaluation.openloop import FrameResult, VariantRun
-from mpf.evaluation.precision import AT_PX, THRESHOLDS_PX, average_precision, centre_error, precision_curve
+from mpf.evaluation.precision import (AT_PX, THRESHOLDS_PX, average_precision, centre_error, paper_threshold,
+                                      precision_curve)
 from mpf.logio import write_json_atomic, write_text_atomic
 
 
@@ -56,10 +59,17 @@ def centre_errors(results: list[FrameResult]) -> np.ndarray:
     return np.array([centre_error(r.box, r.truth_box) for r in results if r.has_truth], float)
 
 
-def variant_metrics(run: VariantRun, detect_ms: list[float]) -> dict:
-    """JSON-ready metrics of one variant."""
+P50_KEY = f"precision_at_{AT_PX}px"
+"""Metric: precision at AT_PX px of the evaluated image."""
+PAPER_KEY = f"precision_at_paper_{AT_PX}px"
+"""Metric: precision at the paper's AT_PX px scaled to the evaluated image's width (paper_threshold)."""
+
+
+def variant_metrics(run: VariantRun, detect_ms: list[float], width: int | None) -> dict:
+    """JSON-ready metrics of one variant on images ``width`` px wide (None: no frames)."""
     results = run.results
-    curve = precision_curve(centre_errors(results))
+    errors = centre_errors(results)
+    curve = precision_curve(errors)
     scored = sum(r.has_truth for r in results)
     bins = distance_bins([r.distances for r in results if r.distances is not None])
     ms = {"detect": detect_ms, **{s: v for s, v in run.stage_ms.items() if s != "detect"}}
@@ -68,7 +78,8 @@ def variant_metrics(run: VariantRun, detect_ms: list[float]) -> dict:
         "frames_with_truth": scored,
         "frames_target_in_view": sum(r.truth_box is not None for r in results),
         "frames_target_reported": sum(r.box is not None for r in results),
-        f"precision_at_{AT_PX}px": round(float(curve[AT_PX]), 4) if scored else None,
+        P50_KEY: round(float(curve[AT_PX]), 4) if scored else None,
+        PAPER_KEY: round(float(precision_curve(errors, [paper_threshold(width)])[0]), 4) if scored else None,
         "average_precision": round(average_precision(curve), 4) if scored else None,
         "precision_curve": [round(float(p), 4) for p in curve] if scored else None,
         "distance_error_m": bin_summary(bins),
@@ -120,12 +131,14 @@ def write_outputs(out: Path, runs: dict[str, VariantRun], frame_count: int, summ
 
 def table(summary: dict) -> str:
     """The per-variant figures as an aligned text table, then the distance bins."""
-    rows = [("variant", f"P@{AT_PX}px %", "AP %", "frames", "in view", "reported", "ms/frame")]
+    scaled = summary["paper_threshold_px"]
+    rows = [("variant", f"P@{AT_PX}px %", f"P@{'-' if scaled is None else f'{scaled:g}'}px (paper's {AT_PX}) %",
+             "AP %", "frames", "in view", "reported", "ms/frame")]
     for name, m in summary["variants"].items():
         def pct(v):
             return "-" if v is None else f"{100 * v:.1f}"
         total = sum(v for v in m["ms_per_frame"].values() if v is not None)
-        rows.append((name, pct(m[f"precision_at_{AT_PX}px"]), pct(m["average_precision"]), str(m["frames"]),
+        rows.append((name, pct(m[P50_KEY]), pct(m[PAPER_KEY]), pct(m["average_precision"]), str(m["frames"]),
                      str(m["frames_target_in_view"]), str(m["frames_target_reported"]), f"{total:.1f}"))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]

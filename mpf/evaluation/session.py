@@ -15,6 +15,7 @@ from mpf.backends.bag import messages as M
 from mpf.camera import CameraIntrinsics, CameraMount
 from mpf.configio import ConfigError, load, read_yaml
 from mpf.evaluation.openloop import FrameDetections, run_variants
+from mpf.evaluation.precision import paper_threshold
 from mpf.evaluation.report import variant_metrics, write_outputs
 from mpf.pipeline import PipelineConfig, PipelineOutput
 from mpf.variants import load_pipeline_config
@@ -117,7 +118,7 @@ def replay_bag(bag_path: str | Path, variants: list[str], out: Path, detector: s
         bar = tqdm(frames, total=len(frames), unit="frame", disable=not progress, leave=False, mininterval=0.5)
         ok = False
         try:
-            runs, detect_ms = run_variants(bar, configs, detect, seed, overlay)
+            runs, detect_ms, size = run_variants(bar, configs, detect, seed, overlay)
             ok = True
         finally:
             bar.close()
@@ -125,7 +126,9 @@ def replay_bag(bag_path: str | Path, variants: list[str], out: Path, detector: s
                 overlay.close(ok)
         summary = {"bag": str(bag_path), "image_topic": frames.image_topic, "detector": kind,
                    "frames": len(frames), "seed": seed, "frames_without_detections": len(missing) if kind == "recorded" else None,
-                   "ground_truth": frames.has_truth, **bag.damage(),
-                   "variants": {name: variant_metrics(run, detect_ms) for name, run in runs.items()}}
+                   "ground_truth": frames.has_truth, **bag.damage(), "image_size": size,
+                   "paper_threshold_px": None if size is None else paper_threshold(size[0]),
+                   "variants": {name: variant_metrics(run, detect_ms, size and size[0])
+                                for name, run in runs.items()}}
     return write_outputs(out, runs, len(frames), summary)
 

@@ -8,8 +8,9 @@ import pytest
 from mpf.evaluation.distance import bin_summary, distance_bins
 from mpf.evaluation.identity import identify
 from mpf.evaluation.openloop import FrameResult, SharedAppearance
-from mpf.evaluation.precision import average_precision, centre_error, precision_curve
-from mpf.evaluation.report import FRAME_COLUMNS, centre_errors, frame_csv, result_text
+from mpf.evaluation.precision import average_precision, centre_error, paper_threshold, precision_curve
+from mpf.evaluation.report import (FRAME_COLUMNS, P50_KEY, PAPER_KEY, centre_errors, frame_csv, result_text, table,
+                                   variant_metrics)
 
 
 def box(x1, y1, x2, y2):
@@ -40,6 +41,22 @@ def test_precision_matches_the_hand_computed_example():
     assert curve[100] == pytest.approx(3 / 5)      # misses and false reports never count
     # mean over 1..100 px: 4 thresholds at 0.2, 45 at 0.4, 51 at 0.6
     assert average_precision(curve) == pytest.approx((4 * 0.2 + 45 * 0.4 + 51 * 0.6) / 100)
+
+
+def test_the_paper_threshold_scales_with_the_image_width():
+    assert paper_threshold(1280) == 50 and paper_threshold(640) == 25 and paper_threshold(848) == 33.125
+
+
+def test_metrics_and_table_give_precision_at_the_paper_threshold_beside_50_px():
+    run = SimpleNamespace(results=results(), stage_ms={"detect": [], "track": [1.0]}, rejected_detections=0,
+                          pipeline=SimpleNamespace(skipped_frames=0))
+    m = variant_metrics(run, [2.0], 640)
+    assert m[P50_KEY] == pytest.approx(3 / 5) and m[PAPER_KEY] == pytest.approx(2 / 5)  # errors 0 and 5 within 25 px
+    assert variant_metrics(run, [2.0], 1280)[PAPER_KEY] == m[P50_KEY]
+    assert variant_metrics(run, [2.0], 848)[PAPER_KEY] == pytest.approx(2 / 5)  # 33.1 px: not the 50 px frame
+    lines = table({"paper_threshold_px": 25.0, "variants": {"X": m}}).splitlines()
+    assert lines[0].split()[:5] == ["variant", "P@50px", "%", "P@25px", "(paper's"]
+    assert lines[1].split()[:4] == ["X", "60.0", "40.0", f"{100 * m['average_precision']:.1f}"]
 
 
 def test_frames_without_ground_truth_are_not_scored():

@@ -78,10 +78,14 @@ def test_evaluate_two_variants_end_to_end(recorded, tmp_path, capsys):
     assert "WIDTH_GRR" in printed and "WIDTH_CCF" in printed and "P@50px" in printed
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["detector"] == "recorded" and metrics["frames"] == len(produced)
+    width = produced[0][2].intrinsics.width
+    assert metrics["image_size"] == [width, produced[0][2].intrinsics.height]
+    assert metrics["paper_threshold_px"] == 50 * width / 1280
     for name in ("WIDTH_GRR", "WIDTH_CCF"):
         m = metrics["variants"][name]
         assert len(m["precision_curve"]) == 101 and m["precision_curve"] == sorted(m["precision_curve"])
         assert m["precision_at_50px"] == m["precision_curve"][50] and 0.5 < m["precision_at_50px"] <= 1.0
+        assert m["precision_at_paper_50px"] <= m["precision_at_50px"]
         assert m["distance_error_m"] and m["frames_target_in_view"] == len(produced)
         lines = (out / f"{name}.txt").read_text().splitlines()
         assert len(lines) == len(produced) and lines[0].split()[0] == "0"
