@@ -1,9 +1,12 @@
 """Closed-loop results of pipeline variants on the built-in scenarios (markdown table).
 
-    .venv/bin/python -m experiments.closed_loop_table [--seed 0] [--jobs 2] [--out runs/table]
+    .venv/bin/python -m experiments.closed_loop_table [--seeds 0] [--jobs 2] [--out runs/table]
+    .venv/bin/python -m experiments.closed_loop_table --scenarios corridor1 room lab_corridor \\
+        --variants WIDTH_GRR GRR_ST_64 --seeds 0 1 2 --write experiments/results/closed_loop/paper.md
 
-Each cell is one `mpf run SCENARIO --pipeline VARIANT --seed N` episode; the runs'
+Each row is one `mpf run SCENARIO --pipeline VARIANT --seed N` episode; the runs'
 folders stay under --out for inspection. The oracle row follows the true target.
+With --write the table is also written to that file (atomically).
 """
 from __future__ import annotations
 
@@ -12,6 +15,8 @@ import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+
+from mpf.logio import write_text_atomic
 
 SCENARIOS = ("default", "close_range", "pass_and_return", "room_lookalike")
 VARIANTS = ("oracle", "WIDTH_GRR", "GRR_ST_64", "WIDTH_CCF", "HEIGHT_CCF")
@@ -32,27 +37,33 @@ def run_one(job: tuple[str, str, int, str]) -> dict:
     return json.loads((folder / "metrics.json").read_text())
 
 
-def table(results: dict[tuple[str, str], dict]) -> str:
-    lines = ["| scenario | variant | " + " | ".join(COLUMNS) + " |",
-             "|---|---|" + "---|" * len(COLUMNS)]
-    for scenario in SCENARIOS:
-        for variant in VARIANTS:
-            m = results[(scenario, variant)]
-            cells = ["" if m.get(c) is None else str(m[c]) for c in COLUMNS]
-            lines.append(f"| {scenario} | {variant} | " + " | ".join(cells) + " |")
+def table(results: dict[tuple[str, str, int], dict]) -> str:
+    """One row per (scenario, variant, seed) in the order of ``results``."""
+    lines = ["| scenario | variant | seed | " + " | ".join(COLUMNS) + " |",
+             "|---|---|---|" + "---|" * len(COLUMNS)]
+    for (scenario, variant, seed), m in results.items():
+        cells = ["" if m.get(c) is None else str(m[c]) for c in COLUMNS]
+        lines.append(f"| {scenario} | {variant} | {seed} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--scenarios", nargs="+", default=list(SCENARIOS))
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS))
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default="runs/table")
+    parser.add_argument("--write", type=Path, help="also write the table to this markdown file")
     args = parser.parse_args()
-    jobs = [(s, v, args.seed, args.out) for s in SCENARIOS for v in VARIANTS]
+    jobs = [(s, v, seed, args.out) for s in args.scenarios for v in args.variants for seed in args.seeds]
     with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip([(s, v) for s, v, _, _ in jobs], pool.map(run_one, jobs)))
-    print(table(results))
+        results = dict(zip([(s, v, seed) for s, v, seed, _ in jobs], pool.map(run_one, jobs)))
+    text = table(results)
+    print(text)
+    if args.write:
+        args.write.parent.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(args.write, text + "\n")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,8 @@ from tests.sim import scenes
 
 PAPER_ANALOGUES = ("corridor1", "corridor2", "lab_corridor", "room")
 ICVS_CASES = ("corridor_corners", "multi_crossings", "same_clothes")
-OTHER_CASES = ("clothes_change", "illumination_change", "crowd", "close_range", "distance_sweep")
+OTHER_CASES = ("clothes_change", "illumination_change", "crowd", "close_range", "distance_sweep",
+               "long_term")
 
 
 def uniform_paths(obj, path="") -> list[str]:
