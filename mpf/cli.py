@@ -37,6 +37,8 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                    help="sim: physics, rendering and real-time factor; pipeline: ms/frame per stage on one core")
     p.add_argument("--scenario", default="default")
     p.add_argument("--variant", default="WIDTH_GRR", help="pipeline variant for `bench pipeline`")
+    p.add_argument("--config", metavar="FILE", default=None,
+                   help="pipeline YAML config for `bench pipeline` (as for mpf run --config)")
     p.add_argument("--seconds", type=float, default=20.0, help="sim seconds of each episode")
 
 
@@ -76,7 +78,7 @@ def _add_regress(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-COMMAND_MODULES = ("record", "evaluate", "replay", "robot", "sim-ros")
+COMMAND_MODULES = ("record", "evaluate", "replay", "robot", "sim-ros", "train-descriptor")
 """Modules of the further subcommands, ``mpf/commands/NAME.py`` each: ``HELP`` (str),
 ``add_arguments(parser)`` and ``run(args) -> int``; their top level imports only the
 standard library and mpf.configio, so building the parser stays cheap."""

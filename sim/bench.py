@@ -67,10 +67,11 @@ def pinned_episode(scenario: str, seconds: float, cores: list[int],
 
 def bench_pipeline(args: argparse.Namespace) -> int:
     """Per-stage ms/frame of the pipeline in a closed-loop episode on one core."""
-    m, timing, rows = pinned_episode(args.scenario, args.seconds, [0], ("--pipeline", args.variant))
+    extra = ("--pipeline", args.variant) + (("--config", args.config) if args.config else ())
+    m, timing, rows = pinned_episode(args.scenario, args.seconds, [0], extra)
     people = len(load_scenario(args.scenario)[0].people)
-    print(f"pipeline {args.variant} on {args.scenario} ({people} people, 640x360), one core, "
-          f"torch and render threads 1, {len(rows)} frames:")
+    print(f"pipeline {args.variant}{' + ' + args.config if args.config else ''} on {args.scenario} "
+          f"({people} people, 640x360), one core, torch and render threads 1, {len(rows)} frames:")
     stages = [f"ms_{s}" for s in STAGES]
     totals = np.array([[float(r[c]) for c in stages] for r in rows if r["ms_detect"]])
     for i, stage in enumerate(STAGES):
@@ -80,6 +81,11 @@ def bench_pipeline(args: argparse.Namespace) -> int:
           f"   (target <= 15 ms)")
     print(f"  episode real-time factor {timing['real_time_factor']:.2f}, "
           f"target_correct_ratio {m['target_correct_ratio']}")
+    scenario, source = load_scenario(args.scenario)
+    rgb, _ = render_ms(World(resolve_scenario(scenario, 0), source, 0))
+    features = np.median(totals[:, STAGES.index("features")])
+    print(f"  features / RGB render (median of 40, this process): {features:.2f} / {rgb:.2f} ms "
+          f"= {features / rgb:.2f}x")
     return 0
 
 

@@ -78,7 +78,7 @@ def test_mobilenet_rejects_foreign_weights(tmp_path):
     path = tmp_path / "other.pt"
     torch.save({"features.0.0.weight": torch.zeros(3)}, path)
     with pytest.raises(ValueError, match="other.pt.*MobileNetV2Trunk"):
-        make_feature_extractor(FeatureConfig(mobilenetv2=MobileNetV2Config(weights_path=str(path))))
+        make_feature_extractor(FeatureConfig(kind="mobilenetv2", mobilenetv2=MobileNetV2Config(weights_path=str(path))))
 
 
 @pytest.fixture

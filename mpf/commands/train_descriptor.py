@@ -1,0 +1,70 @@
+"""`mpf train-descriptor --out DIR`: render re-ID identities, train sim_reid, export ONNX.
+
+Steps, each skipped when its output is already in DIR: render the training set
+(DIR/train_<N>x<V>_s<seed>.npz), train (DIR/checkpoint.pt; a rerun resumes it), export
+DIR/sim_reid.onnx with the torch/onnxruntime parity check, write the card DIR/sim_reid.md.
+``--install`` then copies the model and card to mpf/perception/models/.
+"""
+from __future__ import annotations
+
+import argparse
+
+HELP = "render simulated people, train the sim_reid re-ID descriptor on them, export it to ONNX"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", required=True, help="working folder (data set, checkpoint, model, card)")
+    parser.add_argument("--identities", type=int, default=2400, help="training identities (default 2400)")
+    parser.add_argument("--views", type=int, default=14, help="rendered views per identity (default 14)")
+    parser.add_argument("--data", default=None, help="use this rendered data set (.npz) instead of rendering")
+    parser.add_argument("--steps", type=int, default=8000, help="training steps (default 8000)")
+    parser.add_argument("--batch-ids", type=int, default=16, help="identities per batch (default 16)")
+    parser.add_argument("--batch-views", type=int, default=4, help="crops per identity in a batch (default 4)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the data set and the training (default 0)")
+    parser.add_argument("--install", action="store_true",
+                        help="copy the model and card to mpf/perception/models/ (the shipped descriptor)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def _positive(name: str, value: int) -> None:
+    from mpf.configio import ConfigError
+
+    if value < 1:
+        raise ConfigError("mpf train-descriptor", name, f"{value} must be at least 1")
+
+
+def run(args: argparse.Namespace) -> int:
+    import os
+
+    os.environ.setdefault("LP_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from pathlib import Path
+
+    from mpf.configio import ConfigError
+    from mpf.perception.training.pipeline import install, train_and_export
+
+    for name in ("identities", "views", "steps", "batch_ids", "batch_views"):
+        _positive("--" + name.replace("_", "-"), getattr(args, name))
+    out = Path(args.out)
+    if args.data is not None:
+        data = Path(args.data)
+        if not data.is_file():
+            raise ConfigError(str(data), "", "data set file not found")
+    else:
+        data = out / f"train_{args.identities}x{args.views}_s{args.seed}.npz"
+        if not data.exists():
+            from sim.reid_data.dataset import save, training_set
+
+            rendered = training_set(args.identities, args.views, args.seed, progress=not args.quiet)
+            save(rendered, data)
+            print(f"rendered {rendered.info['crops']} crops of {args.identities} identities in "
+                  f"{rendered.info['render_seconds']:.0f} s -> {data}")
+    from mpf.perception.training.trainer import TrainConfig
+
+    cfg = TrainConfig(steps=args.steps, p=args.batch_ids, k=args.batch_views, seed=args.seed)
+    facts = train_and_export(data, out, cfg, progress=not args.quiet)
+    print(f"trained {facts['training steps']} steps in {facts['training time']}; ONNX parity "
+          f"(max abs diff torch vs onnxruntime) {facts['ONNX parity (max abs diff)']} -> {out / 'sim_reid.onnx'}")
+    if args.install:
+        print(f"installed {', '.join(str(p) for p in install(out))}")
+    return 0
