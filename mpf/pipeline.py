@@ -19,7 +19,7 @@ from mpf.perception.ccf import CcfConfig as CcfMapConfig, ccf_maps
 from mpf.perception.detector import DetectorConfig
 from mpf.perception.features import FeatureConfig, make_feature_extractor
 from mpf.reid.candidate import Candidate
-from mpf.reid.state_machine import ReidOutput, ReidState
+from mpf.reid.state_machine import ReidOutput, ReidState, ReidStateMachine
 from mpf.reid.variants import ReidConfig, build_reid
 from mpf.tracker import HeightTracker, HeightTrackerConfig, Track, WidthTracker, WidthTrackerConfig
 from mpf.tracker.geometry import odom_to_base, rotation2d
@@ -86,6 +86,11 @@ class Pipeline:
         self._target: TargetEstimate | None = None
         self._others: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
         self.skipped_frames = 0
+
+    @property
+    def reid(self) -> ReidStateMachine:
+        """The Re-ID stage (for inspection: its state, target and classifier)."""
+        return self._reid
 
     def step(self, frame: Frame, now: float, odom: Odometry, hold: bool = False) -> PipelineOutput:
         """Process ``frame`` at time ``now`` (s) with the latest odometry ``odom``.
