@@ -51,7 +51,7 @@ def train_and_export(data_path: Path, out: Path, cfg: TrainConfig, progress: boo
         "embedding length": result.net.dim,
         "model file": f"{model.stat().st_size / 1e6:.2f} MB (ONNX opset 17)",
         "loss": f"identity cross-entropy (label smoothing {cfg.smoothing}) + batch-hard triplet "
-                f"(margin {cfg.margin})",
+                f"(margin {cfg.margin}), both on the BN-neck embedding (the triplet on its unit rows)",
         "training steps": result.steps,
         "batch": f"{cfg.p} identities x {cfg.k} crops = {batch}, look-alike groups together",
         "epochs (crops seen / data set)": f"{result.steps * batch / len(data.crops):.1f}",
