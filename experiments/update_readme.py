@@ -1,21 +1,40 @@
-"""Rewrite the generated tables of README.md in place (the scenario field reference).
+"""Rewrite the generated parts of README.md in place.
 
-    .venv/bin/python experiments/update_readme.py
+    .venv/bin/python -m experiments.update_readme
+
+- the scenario field reference, between ``<!-- scenario-fields:begin -->`` and ``:end``;
+- every ``<!-- include:PATH:begin -->`` ... ``<!-- include:PATH:end -->`` block: the
+  contents of the results file PATH (relative to the repository), so a generated table
+  is never restated by hand.
 """
+import re
 from pathlib import Path
 
 from experiments.scenario_fields import markdown
 from mpf.logio import write_text_atomic
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+REPO = Path(__file__).resolve().parent.parent
+README = REPO / "README.md"
 BEGIN, END = "<!-- scenario-fields:begin -->", "<!-- scenario-fields:end -->"
+INCLUDE = re.compile(r"(<!-- include:(?P<path>[^ ]+?):begin -->\n)(?P<body>.*?)(<!-- include:(?P=path):end -->)",
+                     re.DOTALL)
+
+
+def included(text: str) -> list[tuple[str, str]]:
+    """(path, current body) of each include block of ``text``."""
+    return [(m["path"], m["body"]) for m in INCLUDE.finditer(text)]
+
+
+def render(text: str) -> str:
+    """``text`` with the scenario fields and every include block regenerated."""
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    text = f"{head}{BEGIN}\n{markdown()}\n{END}{tail}"
+    return INCLUDE.sub(lambda m: m[1] + (REPO / m["path"]).read_text().strip() + "\n" + m[4], text)
 
 
 def update() -> None:
-    text = README.read_text()
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    write_text_atomic(README, f"{head}{BEGIN}\n{markdown()}\n{END}{tail}")
+    write_text_atomic(README, render(README.read_text()))
 
 
 if __name__ == "__main__":
