@@ -36,7 +36,11 @@ SLICE_S = 1.0
 
 def whole_body(rows) -> int:
     """How many (D + 3,) samples were taken at WHOLE_BODY_M or more (their distance cue)."""
-    return sum(1 for r in rows if split_sample(np.asarray(r)[None])[1][0, 2] * DISTANCE_SCALE >= WHOLE_BODY_M)
+    rows = list(rows)
+    if not rows:
+        return 0
+    distances = split_sample(np.stack(rows))[1][:, 2] * DISTANCE_SCALE
+    return int(np.count_nonzero(distances >= WHOLE_BODY_M))
 
 
 def positive_counts(reid) -> dict:
@@ -48,7 +52,7 @@ def positive_counts(reid) -> dict:
     replayed = len(training) - len(positives.short_term)
     return dict(short=len(positives.short_term), long=len(positives.long_term),
                 long_whole=whole_body(positives.long_term),
-                replay_whole=whole_body(training[:replayed]) if replayed > 0 else 0)
+                replay_whole=whole_body(training[:replayed]))
 
 
 def probe(bag_path: Path, seed: int) -> list[dict]:

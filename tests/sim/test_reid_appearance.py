@@ -22,8 +22,6 @@ from sim.scenario import load_scenario, resolve_scenario
 from sim.world import World
 from tests.sim import scenes
 
-pytest.importorskip("torch")
-
 BOTH_FRAMES = 40
 """Frames in which both are seen as separate tracks before the pass."""
 
