@@ -70,8 +70,6 @@ def recorded_follow(scenario: str, steps: int) -> list[np.ndarray]:
 def bench(scenario: str) -> None:
     """Env steps per second (wall and CPU time) of each (obs_mode, physics), one core."""
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    import torch
-    torch.set_num_threads(1)
     print(f"scenario {scenario}, one core, replaying a PID-following drive; real time = sim s / s")
     actions = recorded_follow(scenario, int(max(r[2] for r in BENCH_RUNS) * 15) + 30)
     for mode, physics, seconds, wrapped in BENCH_RUNS:

@@ -6,7 +6,7 @@ import argparse
 import importlib
 import sys
 
-from mpf.configio import ConfigError
+from mpf.configio import ConfigError, MissingExtra
 
 EXIT_BAD_INPUT = 2
 
@@ -120,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
             return tune_command(args)
         if args.command in COMMAND_MODULES:
             return _command_module(args.command).run(args)
-    except ConfigError as exc:
+    except (ConfigError, MissingExtra) as exc:
         print(f"mpf {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     return 1

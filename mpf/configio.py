@@ -42,6 +42,14 @@ class ConfigError(ValueError):
         super().__init__(where + message)
 
 
+class MissingExtra(ImportError):
+    """An optional dependency is not installed; the message names the extra that brings it."""
+
+    def __init__(self, what: str, extra: str, missing: str):
+        super().__init__(f"{what} needs the [{extra}] extra ({missing} is not installed): "
+                         f"pip install 'mpf-testbed[{extra}]'")
+
+
 @dataclass(frozen=True)
 class Uniform:
     """A scalar drawn uniformly from [lo, hi] when a scenario is resolved with a seed."""

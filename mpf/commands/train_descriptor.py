@@ -40,7 +40,13 @@ def run(args: argparse.Namespace) -> int:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from pathlib import Path
 
-    from mpf.configio import ConfigError
+    from mpf.configio import ConfigError, MissingExtra
+
+    try:
+        import onnx  # noqa: F401  (torch's ONNX export needs it)
+        import torch  # noqa: F401
+    except ImportError as exc:
+        raise MissingExtra("mpf train-descriptor", "train", exc.name) from None
     from mpf.perception.training.pipeline import install, train_and_export
 
     for name in ("identities", "views", "steps", "batch_ids", "batch_views"):

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from mpf.configio import ConfigError
+from mpf.configio import ConfigError, MissingExtra
 
 from mpf.perception.boxes import as_boxes, crop_resize, imagenet_normalise
 
@@ -26,7 +26,7 @@ def require_torch() -> Any:
     try:
         import torch
     except ImportError:
-        raise ImportError("torch descriptors need PyTorch: pip install torch") from None
+        raise MissingExtra("this descriptor", "torch", "torch") from None
     return torch
 
 

@@ -31,12 +31,10 @@ class Outcome:
 
 
 def init_worker() -> None:
-    """Thread and render settings of a worker process (before mujoco or torch load)."""
+    """Thread and render settings of a worker process (before mujoco or onnxruntime load;
+    torch descriptors set their own thread count)."""
     os.environ.update(WORKER_ENV)
     os.environ.setdefault("MUJOCO_GL", "egl")
-    import torch
-
-    torch.set_num_threads(1)
 
 
 def run_job(job: Job, out: Path) -> Outcome:

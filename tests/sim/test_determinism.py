@@ -71,8 +71,6 @@ def test_two_runs_give_identical_logs_and_metrics(tmp_path, kind, seconds):
         return
     assert set(timing["ms_per_frame"]) == set(STAGES)
 
-    import torch
-    assert torch.get_num_threads() == 1  # the run path fixes torch's thread count (reduction order)
     frames = read_csv(first / "frames.csv")
     assert len(frames) > 20 and not any(c.startswith("ms_") for c in frames[0])
     states = {row[frames[0].index("state")] for row in frames[1:]}
