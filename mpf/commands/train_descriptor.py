@@ -16,11 +16,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="working folder (data set, checkpoint, model, card)")
     parser.add_argument("--identities", type=int, default=2400, help="training identities (default 2400)")
     parser.add_argument("--views", type=int, default=14, help="rendered views per identity (default 14)")
-    parser.add_argument("--data", default=None, help="use this rendered data set (.npz) instead of rendering")
+    parser.add_argument("--data", action="append", default=None, metavar="NPZ",
+                        help="train on this rendered data set instead of rendering one; repeat to join "
+                             "several (e.g. rendered with different seeds)")
     parser.add_argument("--steps", type=int, default=8000, help="training steps (default 8000)")
     parser.add_argument("--batch-ids", type=int, default=16, help="identities per batch (default 16)")
     parser.add_argument("--batch-views", type=int, default=4, help="crops per identity in a batch (default 4)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the data set and the training (default 0)")
+    parser.add_argument("--jobs", type=int, default=1, help="rendering processes (default 1; same bytes for any)")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads of the training (default 1)")
     parser.add_argument("--install", action="store_true",
                         help="copy the model and card to mpf/perception/models/ (the shipped descriptor)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -49,25 +53,28 @@ def run(args: argparse.Namespace) -> int:
         raise MissingExtra("mpf train-descriptor", "train", exc.name) from None
     from mpf.perception.training.pipeline import install, train_and_export
 
-    for name in ("identities", "views", "steps", "batch_ids", "batch_views"):
+    for name in ("identities", "views", "steps", "batch_ids", "batch_views", "jobs", "threads"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))
     out = Path(args.out)
     if args.data is not None:
-        data = Path(args.data)
-        if not data.is_file():
-            raise ConfigError(str(data), "", "data set file not found")
+        data = [Path(p) for p in args.data]
+        for path in data:
+            if not path.is_file():
+                raise ConfigError(str(path), "", "data set file not found")
     else:
-        data = out / f"train_{args.identities}x{args.views}_s{args.seed}.npz"
-        if not data.exists():
+        data = [out / f"train_{args.identities}x{args.views}_s{args.seed}.npz"]
+        if not data[0].exists():
             from sim.reid_data.dataset import save, training_set
 
-            rendered = training_set(args.identities, args.views, args.seed, progress=not args.quiet)
-            save(rendered, data)
+            rendered = training_set(args.identities, args.views, args.seed, progress=not args.quiet,
+                                    jobs=args.jobs)
+            save(rendered, data[0])
             print(f"rendered {rendered.info['crops']} crops of {args.identities} identities in "
-                  f"{rendered.info['render_seconds']:.0f} s -> {data}")
+                  f"{rendered.info['render_seconds']:.0f} s -> {data[0]}")
     from mpf.perception.training.trainer import TrainConfig
 
-    cfg = TrainConfig(steps=args.steps, p=args.batch_ids, k=args.batch_views, seed=args.seed)
+    cfg = TrainConfig(steps=args.steps, p=args.batch_ids, k=args.batch_views, seed=args.seed,
+                      threads=args.threads)
     facts = train_and_export(data, out, cfg, progress=not args.quiet)
     print(f"trained {facts['training steps']} steps in {facts['training time']}; ONNX parity "
           f"(max abs diff torch vs onnxruntime) {facts['ONNX parity (max abs diff)']} -> {out / 'sim_reid.onnx'}")

@@ -105,24 +105,44 @@ def render_stage(identities: list[Identity], views: int, rng: np.random.Generato
     return crops, labels, meta
 
 
+def _render_numbered_stage(job: tuple[int, list[Identity], int, int]) -> tuple[list, list, list]:
+    n, members, views, seed = job
+    return render_stage(members, views, np.random.default_rng([seed, n, 0x57A6E]))
+
+
 def render_dataset(identities: list[Identity], views: int, seed: int,
-                   progress: bool = True) -> ReidData:
-    """Render ``views`` views of every identity (labels must be 0..N-1 in order)."""
+                   progress: bool = True, jobs: int = 1) -> ReidData:
+    """Render ``views`` views of every identity (labels must be 0..N-1 in order), in
+    ``jobs`` processes; each stage has its own generator, so the bytes do not depend on
+    ``jobs``."""
     from tqdm import tqdm
 
     start = time.perf_counter()
     crops, labels, rows = [], [], []
+    work = [(n, members, views, seed) for n, members in enumerate(_stages(identities))]
     bar = tqdm(total=len(identities), unit="id", disable=not progress, desc="rendering")
-    for n, members in enumerate(_stages(identities)):
-        c, lab, m = render_stage(members, views, np.random.default_rng([seed, n, 0x57A6E]))
-        crops += c
-        labels += lab
-        rows += m
-        bar.update(len(members))
-    bar.close()
+    pool = None
+    if jobs > 1:
+        import multiprocessing
+
+        from sim.regress.runner import init_worker
+
+        pool = multiprocessing.get_context("spawn").Pool(jobs, initializer=init_worker)
+    try:
+        results = pool.imap(_render_numbered_stage, work) if pool else map(_render_numbered_stage, work)
+        for (_, members, _, _), (c, lab, m) in zip(work, results):
+            crops += c
+            labels += lab
+            rows += m
+            bar.update(len(members))
+    finally:
+        if pool is not None:
+            pool.terminate()
+        bar.close()
     meta = {f: np.array([r[f] for r in rows]) for f in (*META_FIELDS, "box_height", "arena")}
     info = dict(seed=seed, identities=len(identities), views=views, crops=len(crops),
-                crop_size=list(CROP_SIZE), render_seconds=round(time.perf_counter() - start, 1))
+                crop_size=list(CROP_SIZE), render_seconds=round(time.perf_counter() - start, 1),
+                render_jobs=jobs)
     return ReidData(np.stack(crops), np.array(labels, np.int32), meta, list(identities), info)
 
 
@@ -151,11 +171,12 @@ def load(path: Path) -> ReidData:
         return ReidData(z["crops"], z["labels"], meta, idents, json.loads(str(z["info"])))
 
 
-def training_set(n_identities: int, views: int, seed: int, progress: bool = True) -> ReidData:
+def training_set(n_identities: int, views: int, seed: int, progress: bool = True,
+                 jobs: int = 1) -> ReidData:
     """The training data set: ``training_identities(n_identities, seed)``, ``views`` each."""
     from sim.reid_data.identities import training_identities
 
-    return render_dataset(training_identities(n_identities, seed), views, seed, progress)
+    return render_dataset(training_identities(n_identities, seed), views, seed, progress, jobs)
 
 
 def heldout_set(n_base: int, views: int, seed: int, progress: bool = True) -> ReidData:

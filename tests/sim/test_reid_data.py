@@ -36,6 +36,22 @@ def test_rendered_views_are_deterministic_and_within_ranges(tmp_path):
     assert back.identities == data.identities
 
 
+def test_rendering_in_two_processes_gives_the_same_bytes_and_files_join(tmp_path):
+    from mpf.perception.training.data import load_crops
+
+    ids = training_identities(20, seed=2)  # two stages
+    serial = render_dataset(ids, 2, seed=7, progress=False)
+    parallel = render_dataset(ids, 2, seed=7, progress=False, jobs=2)
+    np.testing.assert_array_equal(serial.crops, parallel.crops)
+    np.testing.assert_array_equal(serial.labels, parallel.labels)
+    save(serial, tmp_path / "a.npz")
+    save(render_dataset(training_identities(3, seed=4), 2, seed=4, progress=False), tmp_path / "b.npz")
+    joined = load_crops(tmp_path / "a.npz", tmp_path / "b.npz")
+    assert joined.classes == 23 and len(joined.crops) == 46
+    assert sorted(joined.labels[40:].tolist()) == [20, 20, 21, 21, 22, 22]
+    assert set(joined.groups[20:]) <= {20, 21, 22} and joined.groups[20] == 20
+
+
 def test_train_descriptor_end_to_end(tmp_path):
     pytest.importorskip("torch")
     pytest.importorskip("onnx")

@@ -28,11 +28,18 @@ class Crops:
         return len(self.groups)
 
 
-def load_crops(path: str | Path) -> Crops:
-    """Crops, labels and identity groups of a rendered data set file."""
-    with np.load(Path(path)) as z:
-        groups = np.array([d["group"] for d in json.loads(str(z["identities"]))], dtype=np.int64)
-        return Crops(z["crops"], z["labels"].astype(np.int64), groups)
+def load_crops(*paths: str | Path) -> Crops:
+    """Crops, labels and identity groups of one or more rendered data set files, joined:
+    the identities of each file after those of the files before it (disjoint labels and
+    groups; files rendered with different seeds hold different people)."""
+    crops, labels, groups = [], [], []
+    for path in paths:
+        with np.load(Path(path)) as z:
+            g = np.array([d["group"] for d in json.loads(str(z["identities"]))], dtype=np.int64)
+            crops.append(z["crops"])
+            labels.append(z["labels"].astype(np.int64) + sum(len(x) for x in groups))
+            groups.append(g + sum(len(x) for x in groups))
+    return Crops(np.concatenate(crops), np.concatenate(labels), np.concatenate(groups))
 
 
 class GroupBatches:

@@ -24,15 +24,27 @@ def _minutes(seconds: float) -> str:
     return f"{seconds / 60:.1f} min ({seconds:.0f} s)"
 
 
-def train_and_export(data_path: Path, out: Path, cfg: TrainConfig, progress: bool = True) -> dict:
-    """Train (resuming out/checkpoint.pt), export out/sim_reid.onnx, write out/sim_reid.md;
-    returns the card's facts. Raises RuntimeError when the parity check fails."""
+def _describe_data(paths: list[Path]) -> tuple[str, float]:
+    """The card's line for the data set files, and their summed render seconds."""
+    parts, seconds = [], 0.0
+    for path in paths:
+        with np.load(path) as z:
+            info = json.loads(str(z["info"]))
+        parts.append(f"`{path.name}` ({info.get('identities')} identities x {info.get('views')} views, "
+                     f"seed {info.get('seed')})")
+        seconds += float(info.get("render_seconds", 0.0))
+    return " + ".join(parts), seconds
+
+
+def train_and_export(data_paths: list[Path], out: Path, cfg: TrainConfig, progress: bool = True) -> dict:
+    """Train on the joined data sets (resuming out/checkpoint.pt), export out/sim_reid.onnx,
+    write out/sim_reid.md; returns the card's facts. Raises RuntimeError when the parity
+    check fails."""
     import onnxruntime
     import torch
 
-    data = load_crops(data_path)
-    with np.load(data_path) as z:
-        info = json.loads(str(z["info"]))
+    data = load_crops(*data_paths)
+    files, render_seconds = _describe_data([Path(p) for p in data_paths])
     result = train(data, out, cfg, progress)
     model = Path(out) / MODEL_NAME
     export_onnx(result.net, model)
@@ -42,10 +54,9 @@ def train_and_export(data_path: Path, out: Path, cfg: TrainConfig, progress: boo
         raise RuntimeError(f"ONNX parity check failed: max abs diff {diff:.2e} > {PARITY_LIMIT:.0e}")
     batch = cfg.p * cfg.k
     facts = {
-        "data set": f"`{Path(data_path).name}`: {info.get('identities')} identities x {info.get('views')} "
-                    f"views = {len(data.crops)} crops, {data.crops.shape[2]}x{data.crops.shape[1]} px, "
-                    f"seed {info.get('seed')}",
-        "data render time": _minutes(float(info.get("render_seconds", 0.0))),
+        "data set": f"{files}: {data.classes} identities, {len(data.crops)} crops, "
+                    f"{data.crops.shape[2]}x{data.crops.shape[1]} px",
+        "data render time": _minutes(render_seconds),
         "network": f"SimReidNet (mpf/perception/sim_reid_net.py), {parameter_count(result.net) / 1e6:.3f} M "
                    "parameters, depthwise-separable, global + 4 stripe pooling, BN neck",
         "embedding length": result.net.dim,
@@ -57,7 +68,7 @@ def train_and_export(data_path: Path, out: Path, cfg: TrainConfig, progress: boo
         "epochs (crops seen / data set)": f"{result.steps * batch / len(data.crops):.1f}",
         "optimiser": f"AdamW, lr {cfg.lr} (warm-up {cfg.warmup} steps, cosine to 1 %), "
                      f"weight decay {cfg.weight_decay}",
-        "training time": _minutes(result.seconds) + f", {cfg.threads} CPU thread",
+        "training time": _minutes(result.seconds) + f", {cfg.threads} CPU thread(s)",
         "seed": cfg.seed,
         "final loss / training accuracy (running means)": f"{result.final_loss:.3f} / {result.final_accuracy:.3f}",
         "ONNX parity (max abs diff)": f"{diff:.1e}",
