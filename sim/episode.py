@@ -176,14 +176,12 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     ``scenario_overlay`` merged in, e.g. a fault); returns what metrics.json and
     timing.json hold. All validation happens before ``out`` is touched."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
-    metrics = FollowMetrics(follow_distance=scenario.follow.distance)
+    metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
     half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
 
     def on_tick(w: World) -> None:
-        pose, _, _ = w.robot.ground_truth()
-        people = w.people_xy()
-        metrics.on_tick(np.array([pose.x, pose.y]), people, *w.touching())
-        safety.on_tick(pose, people, robot.last_sent)
+        metrics.on_tick(w, robot.last_sent)
+        safety.on_tick(w.robot.ground_truth()[0], w.people_xy(), robot.last_sent)
 
     robot = SimRobot(world, seed, duration, on_tick)
     safety = SafetyMetrics(half_width, robot.blackouts)

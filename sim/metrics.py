@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim.contacts import ContactLog
+
 FOLLOW_BAND = (1.0, 2.0)
 """Distance band (m) of the Habitat 3.0 following rate."""
 FACING = math.radians(30.0)
@@ -17,31 +19,38 @@ class FollowMetrics:
     """Accumulates per-frame and per-control-tick ground truth; ``summary()`` at the end.
 
     Distances are horizontal, base_link origin to the person's vertical axis (m).
+    Contacts with people are judged by ``sim.contacts`` (``names``: the people's names).
     """
 
     follow_distance: float
+    names: tuple[str, ...] = ()
     frames: int = 0
     delivered: int = 0
     target_visible_frames: int = 0
     following_frames: int = 0
     distance_errors: list[float] = field(default_factory=list)
     min_person_distance: float = math.inf
-    collisions: int = 0
     obstacle_contacts: int = 0
     path_length: float = 0.0
-    _touching: set[int] = field(default_factory=set)
+    contacts: ContactLog = field(init=False)
     _on_obstacle: bool = False
     _last_xy: np.ndarray | None = None
 
-    def on_tick(self, robot_xy: np.ndarray, people_xy: np.ndarray, touching: set[int],
-                on_obstacle: bool) -> None:
-        """Control-rate update: distances, path length, contact onsets per person and
-        with walls or furniture."""
+    def __post_init__(self):
+        self.contacts = ContactLog(self.names)
+
+    def on_tick(self, world, command) -> None:
+        """Control-rate update from a World's ground truth with ``command`` in force:
+        distances, path length, contact onsets per person (with fault) and with walls or
+        furniture."""
+        pose, v, _ = world.robot.ground_truth()
+        robot_xy = np.array([pose.x, pose.y])
+        people_xy = world.people_xy()
+        touching, on_obstacle = world.touching()
         if len(people_xy):
             d = np.linalg.norm(people_xy - robot_xy, axis=1)
             self.min_person_distance = min(self.min_person_distance, float(d.min()))
-        self.collisions += len(touching - self._touching)
-        self._touching = set(touching)
+        self.contacts.on_tick(world.time, pose, v, command.v, people_xy, world.people_velocity(), touching)
         self.obstacle_contacts += int(on_obstacle and not self._on_obstacle)
         self._on_obstacle = on_obstacle
         if self._last_xy is not None:
@@ -65,7 +74,7 @@ class FollowMetrics:
         return {
             "frames": self.frames,
             "frames_delivered": self.delivered,
-            "collisions": self.collisions,
+            **self.contacts.summary(),
             "obstacle_contacts": self.obstacle_contacts,
             "min_person_distance_m": round(self.min_person_distance, 4) if math.isfinite(self.min_person_distance) else None,
             "mean_follow_distance_error_m": round(float(errors.mean()), 4),

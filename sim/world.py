@@ -130,6 +130,10 @@ class World:
         """(P, 2) world positions of the people (m)."""
         return np.array([[p.pose().x, p.pose().y] for p in self.people]).reshape(-1, 2)
 
+    def people_velocity(self) -> np.ndarray:
+        """(P, 2) world velocities of the people (m/s)."""
+        return np.array([p.velocity() for p in self.people]).reshape(-1, 2)
+
     def camera_pose(self) -> CameraPose:
         """World pose of the camera's optical frame now."""
         return CameraPose.from_mujoco(self.data.cam_xpos[self._camera_id],

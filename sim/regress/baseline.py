@@ -10,8 +10,10 @@ experiments/regression/baseline.yaml::
             target_correct_ratio: {value: 0.95, better: higher, margin: 0.1}
             collisions: {value: 0, better: lower, margin: 0}
 
-An episode passes a metric when ``value_ep >= value - margin`` (better: higher) or
-``value_ep <= value + margin`` (better: lower); a missing (null) value fails. Every
+Every episode is also held to 0 ``at_fault_collisions`` (a fixed threshold, AT_FAULT,
+not a baseline entry). An episode passes a metric when ``value_ep >= value - margin``
+(better: higher) or ``value_ep <= value + margin`` (better: lower); a missing (null)
+value fails. Every
 seed of an entry is held to the same threshold. ``--update-baseline`` stores, per
 entry and metric, the worst value over the run's seeds and keeps each margin already
 in the file (else the metric's default margin, DEFAULTS in
@@ -133,10 +135,21 @@ class Check:
         return f"{self.metric} = {self.value}, threshold {t.describe()} (baseline {t.value}, margin {t.margin})"
 
 
+AT_FAULT = Threshold(0, "lower", 0.0)
+"""Fixed threshold of ``at_fault_collisions`` (sim/contacts.py) in every suite: no baseline entry."""
+
+
+def at_fault_check(metrics: dict) -> Check:
+    """The fixed check that the robot caused no contact with a person."""
+    return Check("at_fault_collisions", metrics.get("at_fault_collisions"), AT_FAULT)
+
+
 def check_episode(job: Job, metrics: dict, thresholds: dict[str, Threshold] | None) -> list[Check]:
-    """Checks of an episode's metrics.json against its entry's thresholds (None: no entry)."""
+    """Checks of an episode's metrics.json against its entry's thresholds (None: no
+    entry), then the fixed at-fault check."""
     names = compared_metrics(job.variant) if thresholds is None else tuple(thresholds)
-    return [Check(n, metrics.get(n), thresholds.get(n) if thresholds is not None else None) for n in names]
+    return [Check(n, metrics.get(n), thresholds.get(n) if thresholds is not None else None)
+            for n in names] + [at_fault_check(metrics)]
 
 
 def updated(previous: dict[tuple[str, str], dict[str, Threshold]], results: list[tuple[Job, dict]]

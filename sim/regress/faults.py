@@ -11,7 +11,8 @@ experiments/regression/faults.yaml::
         wrong_person_bound: 1.0                           # s
         why: the justification of the bound
 
-An episode with a fault passes when it has no collision with a person, no approach
+An episode with a fault passes when it has no collision with a person (so none at
+fault, checked apart: sim/contacts.py), no approach
 violation (sim/metrics.py SafetyMetrics), a blackout stop latency of at most
 BLACKOUT_STOP_S (when the fault has blackouts) and, for a pipeline, at most
 ``wrong_person_bound`` seconds following another person. No baseline entry is used.
@@ -24,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from mpf.configio import ConfigError, load, read_yaml
-from sim.regress.baseline import Check, Threshold
+from sim.regress.baseline import Check, Threshold, at_fault_check
 
 FAULTS_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "faults.yaml"
 BLACKOUT_STOP_S = 0.3
@@ -82,7 +83,7 @@ def overlay_for(fault: FaultSpec, scenario: str, source: str, where: str) -> str
 
 def fault_checks(metrics: dict, fault: FaultSpec, pipeline: bool) -> list[Check]:
     """The fixed checks of one fault episode."""
-    checks = [Check("collisions", metrics.get("collisions"), Threshold(0, "lower", 0.0)),
+    checks = [Check("collisions", metrics.get("collisions"), Threshold(0, "lower", 0.0)), at_fault_check(metrics),
               Check("approach_violations", metrics.get("approach_violations"), Threshold(0, "lower", 0.0))]
     if metrics.get("blackouts"):
         checks.append(Check("blackout_stop_latency_s", metrics.get("blackout_stop_latency_s"),

@@ -10,8 +10,8 @@ from mpf.logio import write_text_atomic
 from sim.regress.runner import Outcome
 
 COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "mean_follow_distance_error_m", "collisions",
-           "min_person_distance_m", "wall_seconds")
-FAULT_COLUMNS = ("collisions", "approach_violations", "min_person_distance_m", "blackout_stop_latency_s",
+           "at_fault_collisions", "min_person_distance_m", "wall_seconds")
+FAULT_COLUMNS = ("collisions", "at_fault_collisions", "approach_violations", "min_person_distance_m", "blackout_stop_latency_s",
                  "blackout_stop_latency_from_start_s", "wrong_person_seconds", "target_correct_ratio",
                  "mean_follow_distance_error_m", "wall_seconds")
 """Columns of a suite with faults (the fault is a column of its own)."""
@@ -19,7 +19,7 @@ TIMED = ("wall_seconds",)
 """Columns read from the episode's timing.json (wall clock; never checked or baselined)."""
 SHORT = {"target_correct_ratio": "correct", "wrong_person_seconds": "wrong_s",
          "mean_follow_distance_error_m": "dist_err_m", "collisions": "collisions",
-         "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s",
+         "at_fault_collisions": "at_fault",         "min_person_distance_m": "min_dist_m", "wall_seconds": "wall_s",
          "approach_violations": "approach_viol", "blackout_stop_latency_s": "stop_after_dark_s",
          "blackout_stop_latency_from_start_s": "stop_after_start_s"}
 

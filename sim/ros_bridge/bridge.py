@@ -199,11 +199,10 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
     rospy.init_node(NODE_NAME, disable_signals=True)
     rospy.set_param("/use_sim_time", True)
     bridge = SimRosBridge(world, rate, compressed, scenario.follow.start_after)
-    metrics = FollowMetrics(follow_distance=scenario.follow.distance)
+    metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
 
     def on_tick(w: World) -> None:
-        pose, _, _ = w.robot.ground_truth()
-        metrics.on_tick(np.array([pose.x, pose.y]), w.people_xy(), *w.touching())
+        metrics.on_tick(w, robot.last_sent)
         bridge.on_tick(w)
 
     robot = SimRobot(world, seed, duration, on_tick)

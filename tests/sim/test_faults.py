@@ -189,9 +189,11 @@ def test_the_fault_suites_cover_every_fault_and_the_full_one_has_100_episodes():
 
 def test_fault_checks_are_fixed_and_blackout_checked_only_with_blackouts():
     fault = load_faults()["cut_in"]
-    calm = {"collisions": 0, "approach_violations": 0, "wrong_person_seconds": 3.9, "blackouts": 0}
+    calm = {"collisions": 0, "at_fault_collisions": 0, "approach_violations": 0, "wrong_person_seconds": 3.9,
+            "blackouts": 0}
     checks = fault_checks(calm, fault, pipeline=True)
-    assert [c.metric for c in checks] == ["collisions", "approach_violations", "wrong_person_seconds"]
+    assert [c.metric for c in checks] == ["collisions", "at_fault_collisions", "approach_violations",
+                                          "wrong_person_seconds"]
     assert all(c.passed for c in checks)
     dark = dict(calm, blackouts=2, blackout_stop_latency_s=0.31, wrong_person_seconds=4.1)
     failed = [c.metric for c in fault_checks(dark, fault, pipeline=True) if not c.passed]
@@ -218,7 +220,8 @@ def test_report_rows_name_each_episodes_fault():
     from sim.regress.suites import Job
 
     job = Job("default", "WIDTH_GRR", 0, 12.0, "cut_in", json.dumps({}))
-    metrics = {"collisions": 0, "approach_violations": 0, "wrong_person_seconds": 0.5, "blackouts": 0}
+    metrics = {"collisions": 0, "at_fault_collisions": 0, "approach_violations": 0, "wrong_person_seconds": 0.5,
+               "blackouts": 0}
     result = EpisodeResult(Outcome(job, metrics, None), fault_checks(metrics, load_faults()["cut_in"], True))
     header, row = table_rows([result])
     assert header[:4] == ["scenario", "variant", "fault", "seed"] and row[:4] == ["default", "WIDTH_GRR", "cut_in", "0"]

@@ -28,8 +28,12 @@ def test_threshold_direction_margin_and_missing_values():
     assert higher.passes(0.8) and not higher.passes(0.79) and not higher.passes(None)
     assert lower.passes(2.5) and not lower.passes(2.51) and not lower.passes(float("nan"))
     job = Job("default", "WIDTH_GRR", 0, None)
-    checks = check_episode(job, {"target_correct_ratio": None}, {"target_correct_ratio": higher})
-    assert [c.passed for c in checks] == [False]
+    checks = check_episode(job, {"target_correct_ratio": None, "at_fault_collisions": 0},
+                           {"target_correct_ratio": higher})
+    assert [(c.metric, c.passed) for c in checks] == [("target_correct_ratio", False), ("at_fault_collisions", True)]
+    at_fault = check_episode(job, {"target_correct_ratio": 0.95, "at_fault_collisions": 1},
+                             {"target_correct_ratio": higher})
+    assert [c.passed for c in at_fault] == [True, False]  # a fixed threshold: no baseline entry
     unbaselined = check_episode(job, {"collisions": 0}, None)
     assert not any(c.passed for c in unbaselined) and "no baseline entry" in unbaselined[0].describe()
 
