@@ -32,7 +32,8 @@ def test_mpf_run_width_grr_runs_with_torch_unimportable(tmp_path):
 def test_torch_is_in_no_base_dependency():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert not [d for d in project["dependencies"] if d.lower().startswith("torch")]
-    assert any(d.startswith("torch") for d in project["optional-dependencies"]["train"])
+    extras = project["optional-dependencies"]
+    assert extras["torch"] == ["torch==2.13.0"] and "torch" in extras["train"][0]
 
 
 def test_a_torch_descriptor_without_torch_is_a_one_line_error(tmp_path):
