@@ -3,16 +3,20 @@ named accessors over it. Raw MuJoCo indexing of the whole world lives here (the 
 and the people keep theirs in their own modules)."""
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
 from mpf.camera import CameraModel
 from mpf.tracker.geometry import odom_to_base, rotation2d
+from mpf.types import Pose2D
 from sim.arenas import ArenaLayout, build_arena, light_scale_at, set_light_scale
 from sim.base_controller import DingoBase
 from sim.camera import CAMERA_NAME, add_camera
 from sim.groundtruth import CameraPose
 from sim.humans import Person, add_person, derive_lookalike
+from sim.humans.crowd import Crowd
 from sim.robot import BASE_LINK_BODY, CAMERA_LINK_BODY, add_dingo, camera_mount
 from sim.scenario import Scenario, check_geometry
 
@@ -62,7 +66,9 @@ class World:
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.robot = DingoBase(self.model, self.data, scenario.robot)
-        self.people = [Person(self.model, self.data, p) for p in scenario.people]
+        robot_radius = float(np.linalg.norm(self.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0)), axis=1).max())
+        self.crowd = Crowd(scenario.people, robot_radius)
+        self.people = [Person(self.model, self.data, p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.names = [p.name for p in scenario.people]
         self.target_index = self.names.index(scenario.follow.target)
         self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(scenario.robot))
@@ -86,12 +92,13 @@ class World:
         return float(self.data.time)
 
     def update_people(self) -> None:
-        """Move every person to its scripted pose at the current sim time, and set the
-        arena lights to their scheduled level (``arena.lighting.changes``)."""
-        pose, _, _ = self.robot.ground_truth()
-        robot_xy = np.array([pose.x, pose.y])
+        """Move every person to her pose at the current sim time (scripted, or steered
+        around the robot and the others: sim.humans.crowd), and set the arena lights to
+        their scheduled level (``arena.lighting.changes``)."""
+        pose, v, _ = self.robot.ground_truth()
+        self.crowd.advance(self.time, pose.x, pose.y, v * math.cos(pose.yaw), v * math.sin(pose.yaw))
         for person in self.people:
-            person.update(self.time, robot_xy)
+            person.update(self.time)
         scale = light_scale_at(self.scenario.arena.lighting.changes, self.time)
         if scale != self._light_scale:
             set_light_scale(self.model, self.layout, scale)

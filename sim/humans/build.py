@@ -16,6 +16,11 @@ COLLISION = dict(group=3, contype=2, conaffinity=0)
 CAPSULE_RADIUS = 0.4   # collision capsule radius / shoulder width (mesh figure)
 
 
+def collision_radius(body: str, shoulder_width: float) -> float:
+    """Radius (m) of a person's collision cylinder (``body`` cylinder) or capsule (mesh)."""
+    return 0.5 * shoulder_width if body == "cylinder" else CAPSULE_RADIUS * shoulder_width
+
+
 def _material(spec: mujoco.MjSpec, name: str, image: np.ndarray) -> None:
     tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D,
                            width=image.shape[1], height=image.shape[0], nchannel=3)
@@ -57,10 +62,10 @@ def add_person(spec: mujoco.MjSpec, cfg: PersonConfig, appearance: Appearance) -
     height = dims.height
     if cfg.body == "cylinder":
         bodies["root"].add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                                size=[0.5 * dims.shoulder_width, 0.5 * height, 0.0],
+                                size=[collision_radius(cfg.body, dims.shoulder_width), 0.5 * height, 0.0],
                                 pos=[0.0, 0.0, 0.5 * height], **COLLISION)
     else:
-        radius = CAPSULE_RADIUS * dims.shoulder_width
+        radius = collision_radius(cfg.body, dims.shoulder_width)
         bodies["torso"].add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                                  size=[radius, 0.5 * height - radius, 0.0],
                                  pos=[0.0, 0.0, 0.5 * height - dims.h(HIP_Z)], **COLLISION)

@@ -198,6 +198,9 @@ class PersonConfig:
         doc="timed events: {at: s, jacket: bool}, {at: s, speed_scale: factor}"))
     speed_scale: float | Uniform = field(default=1.0, metadata=dict(
         doc="factor on every path speed", range=(0.1, 3.0)))
+    react: Literal["none", "social_force", "orca"] = field(default="none", metadata=dict(
+        doc="none = walk the script regardless; social_force / orca = keep to the script where "
+            "she can, stepping around the robot and the other people (sim/humans/crowd.py)"))
 
     def __post_init__(self):
         if not self.name or "/" in self.name or self.name.strip() != self.name:

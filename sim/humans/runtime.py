@@ -10,7 +10,7 @@ from sim.humans.config import JacketEvent, PersonConfig
 from sim.humans.figure import (JACKET_FLAG, JACKET_SUFFIX, keypoints, mocap_bodies,
                                prefix, segment_poses, to_world, world_poses)
 from sim.humans.gait import Gait
-from sim.humans.motion import MotionModel, path_points
+from sim.humans.motion import path_points
 
 VISUAL_GROUP, COLLISION_GROUP = 2, 3
 
@@ -26,17 +26,18 @@ def jacket_worn(initial: bool, events, t: float) -> bool:
 
 
 class Person:
-    """Drives the mocap bodies of person ``cfg`` (resolved config) in ``model``/``data``.
+    """Drives the mocap bodies of person ``cfg`` (resolved config) in ``model``/``data``
+    from her planar ``motion`` (a MotionModel, or sim.humans.crowd's SteeredMotion).
 
-    Call ``update(t, robot_xy)`` every control tick; the accessors read the state of
-    the last update (the start pose before the first).
+    Call ``update(t)`` every control tick after the motion has advanced to ``t``; the
+    accessors read the state of the last update (the start pose before the first).
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, cfg: PersonConfig):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, cfg: PersonConfig, motion):
         self.cfg = cfg
         self._model, self._data = model, data
         self._dims = BodyDims(float(cfg.height), float(cfg.shoulder_width))
-        self._motion = MotionModel(cfg)
+        self.motion = motion
         self._gait = Gait(self._dims)
         self._t = 0.0
         pre = prefix(cfg.name)
@@ -80,21 +81,20 @@ class Person:
                 self._model.geom_matid[geom] = jacket if worn else regular
             self._jacket = worn
 
-    def update(self, t: float, robot_xy) -> None:
-        """Advance to episode time ``t`` (s) with the robot at ``robot_xy`` ((2,) m,
-        world) and write the mocap poses and the jacket material."""
-        state = self._motion.advance(t, robot_xy)
-        self._gait.advance(state.speed, t - self._t)
+    def update(self, t: float) -> None:
+        """Take the motion's state at episode time ``t`` (s): step the gait and write the
+        mocap poses and the jacket material."""
+        self._gait.advance(self.motion.state.speed, t - self._t)
         self._t = t
         self._place(t)
 
     def pose(self) -> Pose2D:
         """Planar pose (world: m, rad)."""
-        return self._motion.state.pose
+        return self.motion.state.pose
 
     def velocity(self) -> np.ndarray:
         """(2,) world velocity (m/s)."""
-        s = self._motion.state
+        s = self.motion.state
         return np.array([s.vx, s.vy])
 
     def jacket_on(self) -> bool:

@@ -5,7 +5,7 @@ timesteps (one exact arc: the base's wheel speeds only change at control ticks),
 ``update_people`` runs every person's MotionModel to the current time, and
 ``touching`` reports contacts from 2-D geometry:
 
-- people: the robot's collision prisms (chassis, riser, wheels, caster, from the MJCF)
+- people (moved by sim.humans.crowd, as in the MuJoCo world): the robot's collision prisms (chassis, riser, wheels, caster, from the MJCF)
   against each person's collision column (the cylinder or capsule sim.humans.build
   gives them), heights included;
 - walls and furniture: the robot's prisms against the arena's obstacle columns (floor
@@ -25,8 +25,8 @@ import numpy as np
 
 from mpf.camera import CameraModel
 from sim.arenas import ArenaConfig, ArenaLayout, Circle, LightingConfig, Rect, build_arena
-from sim.humans.build import CAPSULE_RADIUS
-from sim.humans.motion import MotionModel
+from sim.humans.build import collision_radius
+from sim.humans.crowd import Crowd
 from sim.kinematic.geometry import Column, box_point_distance, boxes_overlap, prism_touches_column
 from sim.kinematic.robot import KinematicBase, robot_geometry
 from sim.robot import camera_mount
@@ -44,10 +44,9 @@ def person_column(person) -> Column:
     """Collision column of a resolved PersonConfig, as sim.humans.build adds it (the
     capsule of a mesh figure is centred at half the height; the gait's pelvis bob of a
     few mm is ignored)."""
-    height, width = float(person.height), float(person.shoulder_width)
+    height, radius = float(person.height), collision_radius(person.body, float(person.shoulder_width))
     if person.body == "cylinder":
-        return Column(0.5 * width, 0.0, height, capsule=False)
-    radius = CAPSULE_RADIUS * width
+        return Column(radius, 0.0, height, capsule=False)
     return Column(radius, radius, height - radius, capsule=True)
 
 
@@ -78,12 +77,12 @@ def _arena_layout(scenario: Scenario, source: str) -> ArenaLayout:
 
 
 class KinematicPerson:
-    """A person's scripted motion and collision column, without a body."""
+    """A person's motion (sim.humans.crowd) and collision column, without a body."""
 
-    def __init__(self, cfg):
+    def __init__(self, cfg, motion):
         self.cfg = cfg
         self.column = person_column(cfg)
-        self.motion = MotionModel(cfg)
+        self.motion = motion
 
     @property
     def state(self):
@@ -101,7 +100,8 @@ class KinematicWorld:
         robot_cfg = scenario.robot
         self.robot = KinematicBase(robot_cfg, robot_geometry(float(robot_cfg.camera_height),
                                                              float(robot_cfg.camera_pitch)))
-        self.people = [KinematicPerson(p) for p in scenario.people]
+        self.crowd = Crowd(scenario.people, self.robot.geometry.bound)
+        self.people = [KinematicPerson(p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.target_index = [p.name for p in scenario.people].index(scenario.follow.target)
         self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(robot_cfg))
         self.timestep = float(scenario.physics.timestep)
@@ -143,11 +143,11 @@ class KinematicWorld:
         self._steps += n
 
     def update_people(self) -> None:
-        """Move every person to its scripted pose at the current time."""
-        x, y, _ = self.robot.base_pose()
-        t = self.time
-        for motion in self._motions:
-            motion.integrate(t, x, y)
+        """Move every person to her pose at the current time (scripted, or steered around
+        the robot and the others: sim.humans.crowd)."""
+        x, y, yaw = self.robot.base_pose()
+        v = self.robot.rates[0]
+        self.crowd.advance(self.time, x, y, v * math.cos(yaw), v * math.sin(yaw))
 
     def touching(self) -> tuple[set[int], bool]:
         """(indices of the people touching the robot, whether it touched a wall or

@@ -41,7 +41,13 @@ def compile_people(cfgs, looks=None):
         add_person(spec, cfg, cfg.appearance if looks is None else looks[i])
     model = spec.compile()
     data = mujoco.MjData(model)
-    return model, data, [Person(model, data, cfg) for cfg in cfgs]
+    return model, data, [Person(model, data, cfg, MotionModel(cfg)) for cfg in cfgs]
+
+
+def move(person: Person, t: float, robot_xy) -> None:
+    """Advance a compile_people person's scripted motion to ``t`` (s), then her body."""
+    person.motion.advance(t, robot_xy)
+    person.update(t)
 
 
 # --- configuration -------------------------------------------------------------------
@@ -204,7 +210,7 @@ def test_scene_with_people_steps_without_warnings_and_parts_match_geoms():
     model, data, people = compile_people(cfgs)
     for k in range(100):
         for p in people:
-            p.update(k * DT, data.qpos[:2] if model.nq else np.zeros(2))
+            move(p, k * DT, data.qpos[:2] if model.nq else np.zeros(2))
         mujoco.mj_step(model, data)
     assert np.all(data.warning.number == 0)
     mujoco.mj_forward(model, data)
@@ -235,7 +241,7 @@ def box_widths(p: Person, ticks, camera: CameraModel) -> tuple[np.ndarray, np.nd
     """Projected box widths (px) and lateral positions y (m) of ``p`` over ``ticks``."""
     widths, ys = [], []
     for k in ticks:
-        p.update(k * DT, np.zeros(2))
+        move(p, k * DT, np.zeros(2))
         uv, _ = camera.project(np.vstack(p.convex_parts_world()))
         widths.append(uv[:, 0].max() - uv[:, 0].min())
         ys.append(p.pose().y)
@@ -265,7 +271,7 @@ def test_jacket_event_switches_the_material():
         names = lambda: model.material(model.geom_matid[torso]).name
         seen = []
         for t in (0.0, 0.4, 0.6, 0.9, 1.1):
-            p.update(t, np.zeros(2))
+            move(p, t, np.zeros(2))
             seen.append((p.jacket_on(), names()))
         assert [s[0] for s in seen] == [False, False, True, True, False]
         assert seen[2][1].endswith("/jacket") and not seen[0][1].endswith("/jacket")

@@ -1,0 +1,85 @@
+"""People who make way (react: social_force | orca, sim/humans/crowd.py) in the kinematic
+and the MuJoCo world."""
+import math
+
+import pytest
+
+from mpf.configio import ConfigError
+from sim.kinematic import KinematicWorld
+from sim.scenario import load_scenario, resolve_scenario
+from sim.world import World
+from tests.sim import scenes
+
+REACTIONS = ("social_force", "orca")
+
+
+def walk_through_robot(react: str) -> dict:
+    """A scene where walker's script passes 0.15 m from the standing robot's centre at
+    1 m/s, and another person comes the other way along nearly the same line. (Exactly
+    through the centre, social force stands her still in front of the robot until the
+    other breaks the symmetry: the model's known local minimum.)"""
+    walker = scenes.person("walker", 3.0, 0.15, math.pi, react=react,
+                           path=[{"to": [-3.0, 0.15], "speed": 1.0}, {"wait": 1.0}])
+    other = scenes.person("other", -3.0, 0.05, 0.0, react=react, path=[{"to": [3.0, 0.05], "speed": 0.8}])
+    target = scenes.person("target", 8.0, 5.0)
+    return scenes.scenario([walker, other, target], target="target", duration=14.0)
+
+
+def build(tmp_path, data, world_class):
+    scenario, source = load_scenario(str(scenes.write(tmp_path, data)))
+    return world_class(resolve_scenario(scenario, 0), source, 0)
+
+
+def standing_robot(world, seconds: float):
+    """Run ``world`` with the robot standing still; returns (the robot's contacts with
+    people, the smallest person-person centre distance (m), the positions at the end)."""
+    touched, closest = set(), math.inf
+    while world.time < seconds - 1e-9:
+        world.update_people()
+        world.robot.control_step(world.time)
+        world.step(10)
+        touched |= world.touching()[0]
+        xy = world.people_xy()
+        if len(xy) > 1:
+            closest = min(closest, math.dist(xy[0], xy[1]))
+    return touched, closest, [tuple(map(float, p)) for p in world.people_xy()]
+
+
+@pytest.mark.parametrize("react", REACTIONS)
+def test_reacting_people_step_around_the_robot_and_each_other_and_keep_their_script(tmp_path, react):
+    touched, closest, end = standing_robot(build(tmp_path, walk_through_robot(react), KinematicWorld), 14.0)
+    assert touched == set()
+    assert closest > 2 * 0.4 * 0.45  # the two capsules (radius 0.4 x shoulder width) never overlap
+    assert math.dist(end[0], (-3.0, 0.15)) < 0.05 and math.dist(end[1], (3.0, 0.05)) < 0.05  # back on script
+
+
+def test_scripted_people_walk_into_the_robot(tmp_path):
+    touched, _, _ = standing_robot(build(tmp_path, walk_through_robot("none"), KinematicWorld), 9.0)
+    assert touched == {0, 1}
+
+
+@pytest.mark.parametrize("react", REACTIONS)
+def test_reaction_is_deterministic_and_runs_in_the_mujoco_world(tmp_path, react):
+    data = walk_through_robot(react)
+    first, second = (standing_robot(build(tmp_path, data, KinematicWorld), 5.0)[2] for _ in range(2))
+    assert first == second
+    touched, _, _ = standing_robot(build(tmp_path, data, World), 9.0)
+    assert touched == set()
+
+
+def test_a_free_path_is_walked_on_time(tmp_path):
+    free = scenes.person("walker", 0.0, 4.0, 0.0, react="social_force", path=[{"to": [6.0, 4.0], "speed": 1.2}])
+    data = scenes.scenario([free], duration=3.0)
+    scripted = build(tmp_path, {**data, "people": [{**free, "react": "none"}]}, KinematicWorld)
+    steered = build(tmp_path, data, KinematicWorld)
+    lags = [math.dist(standing_robot(scripted, t)[2][0], standing_robot(steered, t)[2][0]) for t in (1.0, 2.0, 3.0)]
+    assert max(lags) < 0.3 and lags[-1] < 0.1  # social force's relaxation lags her while the script speeds up
+
+
+def test_bad_react_value_is_a_one_line_error(tmp_path):
+    data = walk_through_robot("dodge")
+    path = scenes.write(tmp_path, data)
+    with pytest.raises(ConfigError) as err:
+        load_scenario(str(path))
+    message = str(err.value)
+    assert "\n" not in message and str(path) in message and "people[0].react" in message and "'dodge'" in message
