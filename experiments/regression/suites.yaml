@@ -39,3 +39,11 @@ suites:
       - {scenario: room_lookalike, variant: WIDTH_GRR, seeds: [0, 1, 2], seconds: 10.0,
          faults: [drops_20, blackout_1s, latency_150ms, misses_15, misses_35, false_pos_1,
                   false_pos_3, jitter_10, illumination, motion_blur, odometry_drift]}
+  react:
+    description: >
+      People who make way (sim/scenes/crowd_react.yaml: eleven people with react on around
+      the target): the oracle and the paper's system, 30 s each; any contact with a person
+      fails (collisions baselined at 0), at-fault ones by the fixed check.
+    episodes:
+      - {scenario: crowd_react, variant: oracle, seeds: [0]}
+      - {scenario: crowd_react, variant: WIDTH_GRR, seeds: [0]}
