@@ -23,7 +23,8 @@ from mpf.backends.bag.frames import BagFrames
 from mpf.evaluation.openloop import VariantRun
 from mpf.evaluation.session import frame_detector, load_camera, load_pipeline_config
 from mpf.logio import write_text_atomic
-from mpf.pipeline import Pipeline
+from mpf.pipeline import build_pipeline
+from mpf.safety import SafetyConfig
 from mpf.reid.sample_features import DISTANCE_SCALE, split_sample
 
 VARIANTS = ("GRR_SLT_64", "GRR_ST_64")
@@ -58,9 +59,8 @@ def positive_counts(reid) -> dict:
 def probe(bag_path: Path, seed: int) -> list[dict]:
     """One dict per frame: stamp, the target's visible fraction, and per variant its Re-ID
     state, whether it reports the true target, and its positive sets' counts."""
-    current: list = []
-    runs = {name: VariantRun(name, Pipeline(load_pipeline_config(name, None), lambda frame: current,
-                                            np.random.default_rng([seed, 0x9E1D])))
+    runs = {name: VariantRun(name, build_pipeline(load_pipeline_config(name, None),
+                                                  np.random.default_rng([seed, 0x9E1D]), SafetyConfig()))
             for name in VARIANTS}
     rows: list[dict] = []
     camera = load_camera(None)
@@ -72,7 +72,7 @@ def probe(bag_path: Path, seed: int) -> list[dict]:
             truth, frame = bag_frame.truth, bag_frame.frame
             row = {"t": frame.stamp, "visible": float(truth.visible_fraction[truth.target])}
             for name, run in runs.items():
-                out = run.pipeline.step(frame, frame.stamp, frame.odom)
+                out = run.pipeline.step(frame, current, frame.stamp, frame.odom)
                 run.score(bag_frame, out)
                 row[name] = dict(state=out.reid.state.value, right=run.results[-1].is_target,
                                  **positive_counts(run.pipeline.reid))

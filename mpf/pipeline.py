@@ -1,20 +1,25 @@
-"""The MPF pipeline: detector -> tracker -> target Re-ID -> following controller.
+"""The MPF pipeline: tracker -> target Re-ID -> following controller, on a frame's
+detections.
 
-Each stage is built from the frozen ``PipelineConfig``; the detector is injected as a
-callable (a real one wraps ``mpf.perception`` detectors, the simulator passes its
-segmentation oracle). ``Pipeline.step`` runs one delivered frame and returns the
-command together with everything a log or an overlay needs.
+``build_pipeline`` makes each stage from the frozen ``PipelineConfig`` and the robot's
+safety limits and passes them in. ``Pipeline.step(frame, detections, now, odom)`` runs
+one delivered frame with the detections found in it (as ByteTrack's ``update`` takes
+its detections: a real detector from ``mpf.perception``, an external detector node or
+the simulator's segmentation oracle, whoever runs it) and returns the command together
+with everything a log or an overlay needs; ``Pipeline.command`` re-predicts between
+frames. ``mpf.follow_loop.FollowLoop`` drives both.
 """
 from __future__ import annotations
 
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Literal
+from typing import Literal
 
 import numpy as np
 
-from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
+from mpf.controller.follow import FollowConfig, FollowController
+from mpf.controller.steering import Steering
 from mpf.perception.ccf import CcfConfig as CcfMapConfig, ccf_maps
 from mpf.perception.detector import DetectorConfig
 from mpf.perception.features import FeatureConfig, make_feature_extractor
@@ -22,11 +27,9 @@ from mpf.reid.candidate import Candidate
 from mpf.reid.state_machine import ReidOutput, ReidState, ReidStateMachine
 from mpf.reid.variants import ReidConfig, build_reid
 from mpf.tracker import HeightTracker, HeightTrackerConfig, Track, WidthTracker, WidthTrackerConfig
-from mpf.tracker.geometry import odom_to_base, rotation2d
+from mpf.safety import SafetyConfig
+from mpf.tracker.geometry import odom_to_base
 from mpf.types import Command, Detection, Frame, Odometry, TargetEstimate
-
-FrameDetector = Callable[[Frame], list[Detection]]
-"""A detector stage: one frame in, person detections out."""
 
 STAGES = ("detect", "features", "track", "reid", "control")
 
@@ -68,23 +71,18 @@ class PipelineOutput:
     ms: dict[str, float] = field(default_factory=dict)
 
 
-MAX_PREDICTION = 0.5
-"""Longest time (s) another person's last position is extrapolated at her last velocity."""
-
-
 class Pipeline:
-    """Stateful pipeline; call ``step`` once per delivered frame, in order."""
+    """Stateful pipeline of the parts passed in (``build_pipeline`` makes them from a
+    config); call ``step`` once per delivered frame, in order."""
 
-    def __init__(self, cfg: PipelineConfig, detect: FrameDetector, rng: np.random.Generator):
+    def __init__(self, cfg: PipelineConfig, tracker: WidthTracker | HeightTracker, features,
+                 reid: ReidStateMachine, steering: Steering):
         self.cfg = cfg
-        self._detect = detect
-        self._tracker = WidthTracker(cfg.width_tracker) if cfg.tracker == "width" else HeightTracker(cfg.height_tracker)
-        self._uses_ccf = cfg.reid.classifier == "ccf"
-        self._features = None if self._uses_ccf else make_feature_extractor(cfg.features)
-        self._reid = build_reid(cfg.reid, rng)
-        self._controller = FollowController(cfg.controller)
-        self._target: TargetEstimate | None = None
-        self._others: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
+        self._tracker = tracker
+        self._uses_ccf = features is None
+        self._features = features
+        self._reid = reid
+        self._steering = steering
         self.skipped_frames = 0
 
     @property
@@ -92,8 +90,11 @@ class Pipeline:
         """The Re-ID stage (for inspection: its state, target and classifier)."""
         return self._reid
 
-    def step(self, frame: Frame, now: float, odom: Odometry, hold: bool = False) -> PipelineOutput:
-        """Process ``frame`` at time ``now`` (s) with the latest odometry ``odom``.
+    def step(self, frame: Frame, detections: list[Detection], now: float, odom: Odometry,
+             hold: bool = False, detect_ms: float | None = None) -> PipelineOutput:
+        """Process ``frame`` and the ``detections`` found in it at time ``now`` (s) with the
+        latest odometry ``odom``; ``detect_ms`` (wall ms the detector took, if the caller
+        ran one) is reported as the detect stage.
 
         With ``hold`` the robot is to stand still (e.g. while the target is introduced):
         perception and Re-ID run, the command is zero.
@@ -111,9 +112,10 @@ class Pipeline:
             ms[stage] = 1000.0 * (tick - clock)
             clock = tick
 
-        raw = self._detect(frame)
+        raw = detections
         detections = sanitize(raw, frame.camera.intrinsics.width, frame.camera.intrinsics.height)
-        lap("detect")
+        if detect_ms is not None:
+            ms["detect"] = detect_ms
         tracks = self._tracker.update(detections, frame.camera, frame.odom, frame.stamp)
         lap("track")
         matched = [t for t in tracks if t.confirmed and t.detection_index is not None]
@@ -125,7 +127,7 @@ class Pipeline:
         command = self.command(now, odom, hold)
         lap("control")
         return PipelineOutput(frame.stamp, command, None, tuple(detections), len(raw) - len(detections),
-                              tuple(tracks), reid, self._target, ms)
+                              tuple(tracks), reid, self._steering.target, ms)
 
     def _appearance(self, image: np.ndarray, boxes: np.ndarray) -> list[np.ndarray]:
         if len(boxes) == 0:
@@ -149,51 +151,42 @@ class Pipeline:
                       default=None)
         waiting = self._reid.state is ReidState.INITIAL and nearest is not None and nearest not in matched
         if coasting or waiting:
-            reid = ReidOutput(self._reid.state, target_id,
-                              self._target.score if self._target else None, {})
+            target = self._steering.target
+            reid = ReidOutput(self._reid.state, target_id, target.score if target else None, {})
         else:
             candidates = [Candidate(t.id, t.box, odom_to_base(t.position, frame.odom.pose)[0], a)
                           for t, a in zip(matched, appearance)]
             reid = self._reid.step(candidates, frame.camera.intrinsics.height)
         track = live.get(reid.target_id) if reid.target_id is not None else None
-        self._target = None if track is None else TargetEstimate(
+        self._steering.target = None if track is None else TargetEstimate(
             frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score)
         return reid
 
     def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:
         """The controller's command at ``now`` (s) from the latest estimates, predicted to
-        now and seen from ``odom``; call it between frames too (e.g. at the base rate).
-        Every other tracked person ahead caps the speed as the target does."""
-        if hold:
-            self._controller.reset()
-            return Command.zero()
-        rotation = rotation2d(odom.pose.yaw)
-        others = [np.concatenate([odom_to_base(position + velocity * min(max(now - stamp, 0.0), MAX_PREDICTION),
-                                               odom.pose)[0], rotation.T @ velocity])
-                  for stamp, position, velocity in self._others.values()]
-        return self._controller.step(now, target_in_base(self._target, now, odom),
-                                     np.array(others).reshape(-1, 4))
+        now and seen from ``odom`` (``mpf.controller.steering``); call it between frames too."""
+        return self._steering.command(now, odom, hold)
 
     def _remember_others(self, tracks, target_id: int | None, stamp: float) -> None:
         """Keep every confirmed non-target track (odom position and velocity at ``stamp``)
         and, for obstacle_memory seconds after it was last kept, its last state; the
         target is never kept."""
+        others = self._steering.others
         for t in tracks:
             if t.id != target_id and t.confirmed:
-                self._others[t.id] = (stamp, t.position.copy(), t.velocity.copy())
+                others[t.id] = (stamp, t.position.copy(), t.velocity.copy())
         live = {t.id for t in tracks}
-        self._others = {i: seen for i, seen in self._others.items() if i != target_id
-                        and (i in live or stamp - seen[0] <= self.cfg.obstacle_memory)}
+        self._steering.others = {i: seen for i, seen in others.items() if i != target_id
+                                 and (i in live or stamp - seen[0] <= self.cfg.obstacle_memory)}
 
 
-def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:
-    """The target predicted to ``now`` at constant velocity, seen from the robot's
-    current odometry pose (compensates the camera latency and the robot's own motion)."""
-    if target is None:
-        return None
-    position = target.position + target.velocity * max(now - target.stamp, 0.0)
-    return TargetInBase(target.stamp, odom_to_base(position, odom.pose)[0],
-                        rotation2d(odom.pose.yaw).T @ target.velocity)
+def build_pipeline(cfg: PipelineConfig, rng: np.random.Generator, robot: SafetyConfig) -> Pipeline:
+    """The pipeline of ``cfg``'s parts (``rng`` draws the Re-ID samples); the controller
+    drives within the robot's limits ``robot`` (mpf.backends.ros.config.RobotNodeConfig.safety)."""
+    tracker = WidthTracker(cfg.width_tracker) if cfg.tracker == "width" else HeightTracker(cfg.height_tracker)
+    features = None if cfg.reid.classifier == "ccf" else make_feature_extractor(cfg.features)
+    return Pipeline(cfg, tracker, features, build_reid(cfg.reid, rng),
+                    Steering(FollowController(cfg.controller, robot)))
 
 
 def frame_problem(frame: Frame) -> str | None:

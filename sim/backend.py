@@ -1,12 +1,13 @@
-"""SimRobot: the simulator behind mpf's Robot interface.
+"""SimRobot: the simulator as the robot: its camera, odometry and base.
 
 Sim time advances only inside ``next_frame``: physics steps between events, the base
 controller runs at its control rate, the camera captures at its frame rate (frame k at
 k / fps s) and each frame is delivered ``latency`` (plus ``faults.extra_latency``)
 seconds after its capture; frames captured in a ``faults.blackouts`` window are lost.
 Every capture, delivered or dropped, is also recorded with its ground truth for the logs.
-``next_frame`` returns frames only; ``next_event`` also reports each base control tick
-(``TICK``), for followers that command at the base rate between frames.
+``next_frame`` returns deliveries (a frame with its capture) only; ``next_event`` also
+reports each tick of the follow loop (``TICK``, at ``tick_rate``: the robot node's
+``RobotNodeConfig.rate``), for the loop that commands between frames.
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import time
 from collections import deque
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import mujoco
 import numpy as np
@@ -28,7 +29,7 @@ from sim.world import World
 
 
 TICK = "tick"
-"""What ``SimRobot.next_event`` returns after a base control tick."""
+"""What ``SimRobot.next_event`` returns at a tick of the follow loop."""
 
 
 @dataclass(frozen=True)
@@ -58,11 +59,20 @@ class Capture:
     truth: FrameTruth
 
 
+class Delivery(NamedTuple):
+    """A frame as the follower receives it, and its capture (ground truth, for the
+    simulator's oracle detector and the scores)."""
+
+    frame: Frame
+    capture: Capture
+
+
 class SimRobot:
-    """Implements mpf.backends.base.Robot over a World for ``duration`` sim seconds."""
+    """A World run for ``duration`` sim seconds as the robot's camera, odometry and base;
+    ``on_tick`` runs after each base control step, ``tick_rate`` (Hz) paces ``TICK``."""
 
     def __init__(self, world: World, seed: int, duration: float,
-                 on_tick: Callable[[World], None] | None = None):
+                 on_tick: Callable[[World], None] | None = None, tick_rate: float | None = None):
         self.world = world
         cam = world.scenario.camera
         self._timestep = world.model.opt.timestep
@@ -73,13 +83,12 @@ class SimRobot:
         self.blackouts = blackout_windows(faults)
         """[start, end) capture-time windows (s) without delivered frames."""
         self._odometry = DriftedOdometry(faults.odometry_yaw_drift, world.robot.odometry())
-        self._ticks_reported = 0
+        self._loop_dt = None if tick_rate is None else 1.0 / tick_rate
+        self._loop_ticks = 0
         self._duration = duration
         self._ticks = 0
         self._seq = 0
-        self._pending: deque[tuple[float, Frame, FrameTruth]] = deque()
-        self.delivered_truth: FrameTruth | None = None
-        """Ground truth of the frame ``next_frame`` returned last (for the oracle detector)."""
+        self._pending: deque[tuple[float, Delivery]] = deque()
         self._captures: list[Capture] = []
         self._on_tick = on_tick
         self._renderer = Renderer(world.model, cam, world.scenario.arena.lighting.shadows)
@@ -110,30 +119,29 @@ class SimRobot:
         self.last_sent = command
         self.world.robot.command(command, self.now())
 
-    def next_frame(self) -> Frame | None:
+    def next_frame(self) -> Delivery | None:
         """Run the world until the next frame arrives; None once ``duration`` is reached."""
-        while (frame := self._due_frame()) is None:
+        while (delivery := self._due_frame()) is None:
             if not self._advance():
                 return None
-        return frame
+        return delivery
 
-    def next_event(self) -> Frame | str | None:
-        """Run the world to the next frame arrival (returns the Frame) or base control
-        tick (returns TICK, after the base's cycle ran); None once ``duration`` is reached.
-        A frame arriving at a tick's time comes before that tick's TICK is reported."""
-        while (frame := self._due_frame()) is None:
-            if self._ticks > self._ticks_reported:
-                self._ticks_reported = self._ticks
+    def next_event(self) -> Delivery | str | None:
+        """Run the world to the next frame arrival (returns its Delivery) or follow-loop
+        tick (returns TICK); None once ``duration`` is reached. A frame arriving at a
+        tick's time comes before that TICK."""
+        while (delivery := self._due_frame()) is None:
+            if self._loop_dt is not None and self._loop_ticks * self._loop_dt <= self.now() + 0.5 * self._timestep:
+                self._loop_ticks += 1
                 return TICK
             if not self._advance():
                 return None
-        return frame
+        return delivery
 
-    def _due_frame(self) -> Frame | None:
-        """The next frame if it has arrived by now (its truth becomes ``delivered_truth``)."""
+    def _due_frame(self) -> Delivery | None:
+        """The next delivery if it has arrived by now."""
         if self._pending and self._pending[0][0] <= self.now() + 1e-9:
-            _, frame, self.delivered_truth = self._pending.popleft()
-            return frame
+            return self._pending.popleft()[1]
         return None
 
     def drain_captures(self) -> list[Capture]:
@@ -149,6 +157,8 @@ class SimRobot:
         next_control = self._ticks * self._control_dt
         next_capture = self._seq * self._frame_dt
         events = [next_control, next_capture]
+        if self._loop_dt is not None and self._loop_ticks * self._loop_dt > self.now() + 0.5 * self._timestep:
+            events.append(self._loop_ticks * self._loop_dt)  # (a due tick is next_event's to report)
         if self._pending:
             events.append(self._pending[0][0])
         t_next = min(events)
@@ -188,12 +198,13 @@ class SimRobot:
             image = self._effects.apply(rgb, self.now(), w)
             dropped = self._effects.dropped() or in_blackout(self.blackouts, self.now())
         odom = self.odometry()
-        frame = Frame(image, self.now(), self._seq, world.camera, odom)
-        if not dropped:
-            self._pending.append((self.now() + self._latency, frame, truth))
         people = tuple(PersonState(p.pose(), p.velocity(), view) for p, view in zip(world.people, views))
-        self._captures.append(Capture(self.now(), self._seq, not dropped, pose, v, w, odom,
-                                      self.last_sent, world.robot.applied_command, people, image, truth))
+        capture = Capture(self.now(), self._seq, not dropped, pose, v, w, odom,
+                          self.last_sent, world.robot.applied_command, people, image, truth)
+        if not dropped:
+            frame = Frame(image, self.now(), self._seq, world.camera, odom)
+            self._pending.append((self.now() + self._latency, Delivery(frame, capture)))
+        self._captures.append(capture)
 
     def _keypoints(self, pose: CameraPose) -> np.ndarray:
         """(N, 3, 3) rows (u px, v px, depth m) of every person's neck and ankles."""

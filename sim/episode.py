@@ -16,15 +16,18 @@ from typing import Callable, Iterator, NamedTuple
 import numpy as np
 from tqdm import tqdm
 
+from mpf.backends.ros.config import RobotNodeConfig
 from mpf.configio import ConfigError
 from mpf.controller.follow import FollowConfig
+from mpf.follow_loop import FollowLoop
 from mpf.logio import CsvLog, write_json_atomic
-from mpf.pipeline import PipelineConfig, PipelineOutput
+from mpf.pipeline import PipelineConfig, PipelineOutput, build_pipeline
 from mpf.tracker.geometry import odom_to_base
-from mpf.types import Command, Frame, Pose2D
+from mpf.types import Command, Detection, Frame, Pose2D
 from mpf.video import draw_pipeline
-from sim.backend import TICK, Capture, SimRobot
-from sim.followers import GuardedDriver, OracleFollower, PipelineFollower, safety_config
+from sim.backend import TICK, Capture, Delivery, SimRobot
+from sim.detector import OracleDetector
+from sim.followers import OracleFollower
 from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
 from sim.pipeline_eval import FRAME_COLUMNS, TIMING_COLUMNS, PipelineMetrics, StageTiming, frame_row, timing_row
 from sim.scenario import Scenario, load_scenario, resolve_scenario
@@ -135,20 +138,25 @@ def sim_progress(duration: float, enabled: bool) -> tqdm:
                 bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
 
 
-def closed_loop(robot: SimRobot, follower, start_after: float,
-                on_send: Callable[[float, Command], None] | None = None
-                ) -> Iterator[tuple[list[Capture], Frame | None, Command | None, PipelineOutput | None]]:
-    """Drive ``follower`` (oracle or pipeline) on ``robot``'s delivered frames to the end.
+def no_detections(capture: Capture) -> list[Detection]:
+    """The detector of a follower that reads ground truth (the oracle): none."""
+    return []
 
-    The follower observes each delivered frame and commands at every frame arrival and
-    at every base control tick in between; each command goes through
-    ``mpf.safety.SafetyGuard`` (limits; zero 0.25 s after the last frame arrival) before
-    it is sent, and ``on_send(t, command)`` sees it. Yields, per delivered frame, the
-    captures recorded since the previous one, the frame, the command sent and what the
-    follower produced; last, the remaining captures and None for the rest. The robot
-    holds still (zero command) before ``start_after`` (s).
+
+def closed_loop(robot: SimRobot, loop: FollowLoop, detect: Callable[[Capture], list[Detection]],
+                start_after: float, on_send: Callable[[float, Command], None] | None = None
+                ) -> Iterator[tuple[list[Capture], Delivery | None, Command | None, PipelineOutput | None]]:
+    """Drive the follow loop ``loop`` on ``robot`` to the end, as the robot node does.
+
+    At every event the loop receives the latest wheel odometry; at each frame arrival
+    it takes the frame with ``detect(capture)``'s detections, and at each arrival and
+    each of the robot's ``TICK`` (the node's rate) ``loop.tick`` gives the command the
+    robot is sent (``on_send(t, command)`` sees it). The loop is paused before
+    ``start_after`` (s). Yields, per delivered frame, the captures recorded since the
+    previous one, the delivery, the command sent and what the follower produced; last,
+    the remaining captures and None for the rest.
     """
-    driver = GuardedDriver(robot, follower, safety_config(follower.follow_config))
+    loop.on_pause(start_after > 0.0)
     captures: list[Capture] = []
     while True:
         event = robot.next_event()
@@ -156,25 +164,48 @@ def closed_loop(robot: SimRobot, follower, start_after: float,
         if event is None:
             yield captures, None, None, None
             return
-        hold = robot.now() < start_after
-        if event is TICK:
-            command, produced = driver.tick(hold), None
-        else:
-            command, produced = driver.frame(event, hold)
+        now = robot.now()
+        if loop.paused and now >= start_after:
+            loop.on_pause(False)
+        loop.on_odometry(robot.odometry(), now)
+        produced = None
+        if event is not TICK:
+            start = time.perf_counter()
+            detections = detect(event.capture)
+            produced = loop.on_frame(event.frame, detections, now, 1000.0 * (time.perf_counter() - start))
+        command, _ = loop.tick(now)
+        robot.send(command)
         if on_send is not None:
-            on_send(robot.now(), command)
+            on_send(now, command)
         if event is not TICK:
             yield captures, event, command, produced
             captures = []
 
 
+def sim_follow_loop(world: World, seed: int, pipeline: PipelineConfig | None, robot: RobotNodeConfig
+                    ) -> tuple[FollowLoop, Callable[[Capture], list[Detection]]]:
+    """The follow loop of an episode (the oracle, or ``pipeline`` with its controller's
+    distance set to the scenario's) within the robot's limits, and its detector."""
+    scenario = world.scenario
+    if pipeline is None:
+        return FollowLoop(OracleFollower(world, FollowConfig(distance=scenario.follow.distance), robot.safety),
+                          robot.safety), no_detections
+    pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
+        pipeline.controller, distance=scenario.follow.distance))
+    detector = OracleDetector(scenario.detector, np.random.default_rng([seed, 0xDE7]))
+    follower = build_pipeline(pipeline, np.random.default_rng([seed, 0x9E1D]), robot.safety)
+    return FollowLoop(follower, robot.safety), lambda capture: detector.detect(capture.truth)
+
+
 def run_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
                 video: bool = False, overwrite: bool = False, progress: bool = True,
                 pipeline: PipelineConfig | None = None, pipeline_name: str | None = None,
-                scenario_overlay: dict | None = None, overlay_name: str = "overlay") -> EpisodeSummary:
+                scenario_overlay: dict | None = None, overlay_name: str = "overlay",
+                robot_config: RobotNodeConfig = RobotNodeConfig()) -> EpisodeSummary:
     """Run the oracle follower, or ``pipeline`` when given, on a scenario (with
-    ``scenario_overlay`` merged in, e.g. a fault); returns what metrics.json and
-    timing.json hold. All validation happens before ``out`` is touched."""
+    ``scenario_overlay`` merged in, e.g. a fault) through the follow loop of the robot
+    node configured by ``robot_config`` (its tick rate and safety limits); returns what
+    metrics.json and timing.json hold. All validation happens before ``out`` is touched."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
     half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
@@ -183,35 +214,27 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         metrics.on_tick(w, robot.last_sent)
         safety.on_tick(w.robot.ground_truth()[0], w.people_xy(), robot.last_sent)
 
-    robot = SimRobot(world, seed, duration, on_tick)
+    robot = SimRobot(world, seed, duration, on_tick, robot_config.rate)
     safety = SafetyMetrics(half_width, robot.blackouts)
-    if pipeline is None:
-        follower = OracleFollower(world, FollowConfig(distance=scenario.follow.distance))
-    else:
-        pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
-            pipeline.controller, distance=scenario.follow.distance))
-        follower = PipelineFollower(robot, pipeline, seed)  # loads weights: bad files fail here
+    loop, detect = sim_follow_loop(world, seed, pipeline, robot_config)  # loads weights: bad files fail here
     prepare_output(out, overwrite)
     scoring = PipelineMetrics(world.target_index, scenario.detector, scenario.camera.resolution[1])
     overlay = VideoOverlay(world, out / "video.mp4") if video else None
     stage_timing = StageTiming()
     frames_log = CsvLog(out / "frames.csv", FRAME_COLUMNS) if pipeline is not None else None
     timing_log = CsvLog(out / "timing.csv", TIMING_COLUMNS) if pipeline is not None else None
-    captures: dict[int, Capture] = {}
     bar = sim_progress(duration, progress)
     start = time.perf_counter()
     with CsvLog(out / "groundtruth.csv", groundtruth_columns(world.names)) as log:
         try:
-            for recorded, frame, command, produced in closed_loop(robot, follower, scenario.follow.start_after,
-                                                                  safety.on_send):
+            for recorded, delivery, command, produced in closed_loop(robot, loop, detect, scenario.follow.start_after,
+                                                                     safety.on_send):
                 for capture in recorded:
                     log.write(groundtruth_row(capture, world.names))
                     _score_capture(world, metrics, capture)
-                    if capture.delivered:
-                        captures[capture.seq] = capture
-                if frame is None:
+                if delivery is None:
                     break
-                capture = captures.pop(frame.seq)
+                frame, capture = delivery
                 safety.on_arrival(frame.stamp, robot.now())
                 if produced is not None:
                     produced = dataclasses.replace(produced, command=command)  # log what was sent

@@ -18,13 +18,12 @@ from mpf.backends import topics as T
 from mpf.backends.bag import BagWriter
 from mpf.backends.bag import messages as M
 from mpf.camera import OPTICAL_FROM_LINK
+from mpf.backends.ros.config import RobotNodeConfig
 from mpf.configio import ConfigError
-from mpf.controller.follow import FollowConfig
 from mpf.types import Detection
 from sim.backend import Capture, SimRobot
 from sim.detector import OracleDetector
-from sim.episode import closed_loop, prepare_world, sim_progress
-from sim.followers import OracleFollower
+from sim.episode import closed_loop, prepare_world, sim_follow_loop, sim_progress
 from sim.world import World
 
 LATCHED = (T.GT_TARGET, T.GT_PEOPLE_NAMES, "/tf_static")
@@ -76,9 +75,11 @@ def frame_messages(bag: BagWriter, world: World, capture: Capture, detections: l
 
 
 def record_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
-                   jpeg_quality: int = 90, overwrite: bool = False, progress: bool = True) -> dict:
-    """Run ``scenario_name`` with the oracle follower and write it to the bag ``out``;
-    returns a summary. All validation happens before anything is simulated or written."""
+                   jpeg_quality: int = 90, overwrite: bool = False, progress: bool = True,
+                   robot_config: RobotNodeConfig = RobotNodeConfig()) -> dict:
+    """Run ``scenario_name`` with the oracle follower (through the follow loop of
+    ``robot_config``) and write it to the bag ``out``; returns a summary. All validation
+    happens before anything is simulated or written."""
     if not 1 <= jpeg_quality <= 100:
         raise ConfigError("--jpeg-quality", "", f"{jpeg_quality} is out of range [1, 100]")
     writer = BagWriter(out, overwrite, latched=LATCHED)
@@ -89,10 +90,10 @@ def record_episode(scenario_name: str, out: Path, seconds: float | None = None, 
     bar = sim_progress(duration, progress)
     with writer as bag:
         static_messages(bag, world)
-        robot = SimRobot(world, seed, duration, lambda w: odometry_messages(bag, w))
-        follower = OracleFollower(world, FollowConfig(distance=scenario.follow.distance))
+        robot = SimRobot(world, seed, duration, lambda w: odometry_messages(bag, w), robot_config.rate)
+        loop, no_detections = sim_follow_loop(world, seed, None, robot_config)
         try:
-            for captures, *_ in closed_loop(robot, follower, scenario.follow.start_after):
+            for captures, *_ in closed_loop(robot, loop, no_detections, scenario.follow.start_after):
                 for capture in captures:
                     if capture.delivered:
                         frame_messages(bag, world, capture, detector.detect(capture.truth), jpeg_quality)

@@ -15,6 +15,7 @@ from typing import Literal
 import numpy as np
 
 from mpf.controller.pid import Pid, PidGains
+from mpf.safety import SafetyConfig
 from mpf.types import Command
 
 
@@ -28,12 +29,17 @@ class FollowConfig:
     heading_pid: PidGains = field(default_factory=lambda: PidGains(kp=1.5, ki=0.1, kd=0.05, i_clamp=0.2))
     feedforward: float = field(default=1.0, metadata=dict(
         doc="share of the target's forward speed added to v", range=(0.0, 1.5)))
-    max_v: float = field(default=0.8, metadata=dict(
-        doc="forward speed limit (the Dingo's is 1.3)", unit="m/s", range=(0.0, 1.3)))
-    max_w: float = field(default=1.0, metadata=dict(
-        doc="yaw rate limit (the Dingo's is 4.0)", unit="rad/s", range=(0.0, 4.0)))
-    max_acc_v: float = field(default=1.0, metadata=dict(doc="forward acceleration limit", unit="m/s^2", range=(0.01, 1.0)))
-    max_acc_w: float = field(default=2.0, metadata=dict(doc="yaw acceleration limit", unit="rad/s^2", range=(0.01, 2.0)))
+    max_v: float | None = field(default=None, metadata=dict(
+        doc="the controller's own forward speed cap, below the robot's (mpf.safety.SafetyConfig.max_v, "
+            "which also gates every command); null: the robot's", unit="m/s", range=(0.0, 1.3)))
+    max_w: float | None = field(default=None, metadata=dict(
+        doc="the controller's own yaw rate cap; null: the robot's safety.max_w", unit="rad/s", range=(0.0, 4.0)))
+    max_acc_v: float | None = field(default=None, metadata=dict(
+        doc="the controller's own forward acceleration cap; null: the robot's safety.max_acc_v",
+        unit="m/s^2", range=(0.01, 1.0)))
+    max_acc_w: float | None = field(default=None, metadata=dict(
+        doc="the controller's own yaw acceleration cap; null: the robot's safety.max_acc_w",
+        unit="rad/s^2", range=(0.01, 2.0)))
     stop_distance: float = field(default=0.65, metadata=dict(
         doc="forward speed is capped so the robot can stop (at max_acc_v) before the target is "
             "this close (0.65 m: the Dingo's bumper 0.28 m, a body 0.2-0.25 m, 0.15 m to spare)",
@@ -61,7 +67,7 @@ class FollowConfig:
 
 REFERENCE_CODE = FollowConfig(
     distance=1.0, distance_pid=PidGains(kp=0.1), heading_pid=PidGains(kp=0.1), feedforward=0.0,
-    max_v=0.1, max_w=0.1, max_acc_v=1.0, max_acc_w=2.0, stop_distance=0.2)
+    max_v=0.1, max_w=0.1, stop_distance=0.2)
 """The released reference code's controller: w = clip(0.1 atan2(y, x), +-0.1),
 v = clip(0.1 (x - 1.0), 0, 0.1) while |bearing| < 45 deg, no reversing, 0.5 s stale stop."""
 
@@ -75,11 +81,32 @@ class TargetInBase:
     velocity: np.ndarray | None = None
 
 
-class FollowController:
-    """Turns target estimates into limited base commands; one call per control cycle."""
+@dataclass(frozen=True)
+class Limits:
+    """The limits a controller drives within (m/s, rad/s, m/s^2, rad/s^2)."""
 
-    def __init__(self, cfg: FollowConfig):
+    max_v: float
+    max_w: float
+    max_acc_v: float
+    max_acc_w: float
+
+
+def effective_limits(cfg: FollowConfig, robot: SafetyConfig) -> Limits:
+    """The robot's limits, lowered where the controller has a cap of its own."""
+    def cap(own: float | None, robots: float) -> float:
+        return robots if own is None else min(own, robots)
+
+    return Limits(cap(cfg.max_v, robot.max_v), cap(cfg.max_w, robot.max_w),
+                  cap(cfg.max_acc_v, robot.max_acc_v), cap(cfg.max_acc_w, robot.max_acc_w))
+
+
+class FollowController:
+    """Turns target estimates into limited base commands; one call per control cycle.
+    ``robot`` is the robot's safety config: its limits bound the controller's own."""
+
+    def __init__(self, cfg: FollowConfig, robot: SafetyConfig = SafetyConfig()):
         self.cfg = cfg
+        self.limits = effective_limits(cfg, robot)
         self._distance = Pid(cfg.distance_pid)
         self._heading = Pid(cfg.heading_pid)
         self.reset()
@@ -131,7 +158,7 @@ class FollowController:
         from now (the age of the estimate: a stop that happened since is not yet seen):
         v delay + v^2 / 2a + closing (delay + v / a) <= gap."""
         gap = max(x - self.cfg.stop_distance - closing * delay, 0.0)
-        a = self.cfg.max_acc_v
+        a = self.limits.max_acc_v
         b = a * delay + closing
         return math.sqrt(b * b + 2.0 * a * gap) - b
 
@@ -155,8 +182,8 @@ class FollowController:
         return Command.zero()
 
     def _limit(self, wanted: Command, dt: float) -> Command:
-        cfg = self.cfg
-        v = _clip(wanted.v, -cfg.max_v if cfg.reverse else 0.0, cfg.max_v)
+        cfg = self.limits
+        v = _clip(wanted.v, -cfg.max_v if self.cfg.reverse else 0.0, cfg.max_v)
         w = _clip(wanted.w, -cfg.max_w, cfg.max_w)
         v = _clip(v, self._last.v - cfg.max_acc_v * dt, self._last.v + cfg.max_acc_v * dt)
         w = _clip(w, self._last.w - cfg.max_acc_w * dt, self._last.w + cfg.max_acc_w * dt)

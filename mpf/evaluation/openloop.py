@@ -18,7 +18,8 @@ import numpy as np
 
 from mpf.backends.bag.frames import BagFrame
 from mpf.evaluation.identity import identify
-from mpf.pipeline import STAGES, Pipeline, PipelineConfig, PipelineOutput
+from mpf.pipeline import STAGES, Pipeline, PipelineConfig, PipelineOutput, build_pipeline
+from mpf.safety import SafetyConfig
 from mpf.tracker.geometry import odom_to_base
 from mpf.types import Detection
 
@@ -109,8 +110,7 @@ def run_variants(frames: Iterable[BagFrame], variants: dict[str, PipelineConfig]
 
     ``on_frame`` sees each frame with every variant's output (for a video).
     """
-    current: list[Detection] = []
-    runs = {name: VariantRun(name, Pipeline(cfg, lambda frame: current, np.random.default_rng([seed, 0x9E1D])))
+    runs = {name: VariantRun(name, build_pipeline(cfg, np.random.default_rng([seed, 0x9E1D]), SafetyConfig()))
             for name, cfg in variants.items()}
     shared = SharedAppearance()
     for run in runs.values():
@@ -126,7 +126,7 @@ def run_variants(frames: Iterable[BagFrame], variants: dict[str, PipelineConfig]
         outputs = {}
         for name, run in runs.items():
             frame = bag_frame.frame
-            out = run.pipeline.step(frame, frame.stamp, frame.odom)
+            out = run.pipeline.step(frame, current, frame.stamp, frame.odom)
             run.score(bag_frame, out)
             outputs[name] = out
         if on_frame is not None:

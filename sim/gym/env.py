@@ -2,7 +2,10 @@
 
 One step is one camera frame: the action (a base command) is sent when a frame is
 observed and holds until the next one. ``image`` and ``pipeline`` modes run SimRobot
-(rendering, effects, latency: a step ends when the next frame is delivered);
+(rendering, effects, latency: a step ends when the next frame is delivered) through the
+robot node's follow loop (``mpf.follow_loop.FollowLoop`` via ``sim.episode.closed_loop``:
+the action is the follower's command, gated by the robot's SafetyGuard at the node's
+tick rate; in ``pipeline`` mode the pipeline runs on each frame for the observation);
 ``state`` mode steps a world without any rendering (FrameClock: a step ends at the
 next frame time): by default the kinematic world (sim.kinematic, no MuJoCo stepping),
 or with ``physics="mujoco"`` the MuJoCo world. The target counts as in view when its
@@ -19,13 +22,15 @@ import mujoco
 import numpy as np
 from gymnasium import error, spaces
 
-from mpf.pipeline import PipelineConfig
+from mpf.backends.ros.config import RobotNodeConfig
+from mpf.follow_loop import FollowLoop
+from mpf.pipeline import PipelineConfig, PipelineOutput
 from mpf.reid.state_machine import ReidState
-from mpf.types import Command
+from mpf.types import Command, Detection, Frame, Odometry
 from mpf.variants import variant_config
 from sim.backend import SimRobot
 from sim.camera import Renderer
-from sim.followers import PipelineFollower
+from sim.episode import closed_loop, no_detections, sim_follow_loop
 from sim.gym.clock import FrameClock
 from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, observation_space,
                                   pipeline_observation, state_observation)
@@ -38,6 +43,24 @@ from sim.world import World
 LOST_LIMIT = 5.0
 """Default time (s) the target may stay out of view before the episode terminates."""
 PHYSICS = ("kinematic", "mujoco")
+
+
+class ActionFollower:
+    """The agent as the follow loop's follower: ``action`` is its command (zero while
+    held); with a pipeline loop's follower, that pipeline runs on each frame."""
+
+    def __init__(self, pipeline=None):
+        self.pipeline = pipeline
+        self.action = Command.zero()
+
+    def step(self, frame: Frame, detections: list[Detection], now: float, odom: Odometry,
+             hold: bool = False, detect_ms: float | None = None) -> PipelineOutput | None:
+        if self.pipeline is None:
+            return None
+        return self.pipeline.step(frame, detections, now, odom, hold, detect_ms)
+
+    def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:
+        return Command.zero() if hold else self.action
 
 
 class PersonFollowingEnv(gym.Env):
@@ -68,7 +91,7 @@ class PersonFollowingEnv(gym.Env):
                  normalized_actions: bool = False, lost_limit: float = LOST_LIMIT,
                  duration: float | None = None, noise: StateNoise | None = None,
                  reward: RewardConfig | None = None, pipeline: str | PipelineConfig = "WIDTH_GRR",
-                 physics: str | None = None):
+                 physics: str | None = None, robot: RobotNodeConfig = RobotNodeConfig()):
         if obs_mode not in OBS_MODES:
             raise error.UnsupportedMode(f"obs_mode {obs_mode!r} is not allowed; allowed: {', '.join(OBS_MODES)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -96,6 +119,7 @@ class PersonFollowingEnv(gym.Env):
         self.lost_limit = float(lost_limit)
         self._noise = noise or StateNoise()
         self._reward = reward or RewardConfig()
+        self._robot = robot
         self._pipeline = None
         if obs_mode == "pipeline":
             self._pipeline = variant_config(pipeline) if isinstance(pipeline, str) else pipeline
@@ -129,9 +153,14 @@ class PersonFollowingEnv(gym.Env):
             self._noise_rng = np.random.default_rng([episode_seed, 0x57A7E])
             self._visibility = TargetVisibility(scenario, world.layout, world.camera, world.target_index)
         else:
-            self._clock = SimRobot(world, episode_seed, self._duration, self._on_tick)
-        self._follower = (PipelineFollower(self._clock, self._pipeline, episode_seed)
-                          if self.obs_mode == "pipeline" else None)
+            self._clock = SimRobot(world, episode_seed, self._duration, self._on_tick, self._robot.rate)
+            if self._pipeline is None:
+                follower, detect = ActionFollower(), no_detections
+            else:
+                piped, detect = sim_follow_loop(world, episode_seed, self._pipeline, self._robot)
+                follower = ActionFollower(piped.follower)
+            self._loop = loop = FollowLoop(follower, self._robot.safety)
+            self._events = closed_loop(self._clock, loop, detect, scenario.follow.start_after)
         self._reid_state = ReidState.INITIAL
         self._touched = [False, False]
         self._lost_seconds = 0.0
@@ -150,7 +179,11 @@ class PersonFollowingEnv(gym.Env):
         follow = world.scenario.follow
         start = world.time
         holding = start < follow.start_after
-        self._clock.send(Command.zero() if holding else self._command(action))
+        if isinstance(self._clock, FrameClock):
+            self._clock.send(Command.zero() if holding else self._command(action))
+        else:
+            self._loop.follower.action = self._command(action)
+            self._clock.send(self._loop.tick(start)[0])
         self._touched = touched = [False, False]
         arrived = self._next_frame()
         now = world.time
@@ -227,15 +260,16 @@ class PersonFollowingEnv(gym.Env):
                 return False
             self._visible = self._visibility.in_view(world.robot.ground_truth()[0], world.people_xy())
             return True
-        frame = self._clock.next_frame()
-        if frame is None:
+        _, delivery, _, output = next(self._events, (None, None, None, None))
+        if delivery is None:
             return False
+        frame, capture = delivery
         self._image, self._seq = frame.image, frame.seq
-        self._visible = self._clock.delivered_truth.views[world.target_index].box is not None
-        if self._follower is not None:
-            _, self._output = self._follower.step(frame, hold=world.time < world.scenario.follow.start_after)
-            if self._output.reid is not None:
-                self._reid_state = self._output.reid.state
+        self._visible = capture.truth.views[world.target_index].box is not None
+        if output is not None:
+            self._output = output
+            if output.reid is not None:
+                self._reid_state = output.reid.state
         return True
 
     def _next_frame_time(self) -> float:

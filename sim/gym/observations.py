@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from gymnasium import spaces
 
-from mpf.pipeline import PipelineOutput, target_in_base
+from mpf.controller.steering import target_in_base
+from mpf.pipeline import PipelineOutput
 from mpf.reid.state_machine import ReidState
 from mpf.types import Odometry
 

@@ -232,17 +232,18 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
     start = time.perf_counter()
     try:
         while not stop.is_set() and not rospy.is_shutdown():
-            frame = robot.next_frame()
+            delivery = robot.next_frame()
             for capture in robot.drain_captures():
                 if gt_log:
                     gt_log.write(groundtruth_row(capture, world.names))
                 _score_capture(world, metrics, capture)
                 scoring.on_capture(capture)
                 bridge.publish_truth(capture)
-            if frame is None:
+            if delivery is None:
                 break
+            frame = delivery.frame
             bridge.advance_clock(world.time)
-            detections = detector.detect(robot.delivered_truth)
+            detections = detector.detect(delivery.capture.truth)
             if bridge.camera_enabled != camera_on:
                 camera_on = bridge.camera_enabled
                 camera_events.append({"t": round(world.time, 4), "enabled": camera_on,

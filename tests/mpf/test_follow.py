@@ -5,6 +5,7 @@ import pytest
 
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from mpf.controller.pid import Pid, PidGains
+from mpf.safety import SafetyConfig
 
 
 def run(controller, targets, dt=0.05):
@@ -85,25 +86,25 @@ def _cruise(controller, others, t_end=3.0, dt=0.02):
 def test_another_person_ahead_caps_speed_like_the_target_does():
     cfg = FollowConfig()
     free = _cruise(FollowController(cfg), None)
-    assert free.v == pytest.approx(cfg.max_v)
+    assert free.v == pytest.approx(ROBOT.max_v)
     standing = np.array([[0.8, 0.3, 0.0, 0.0]])            # in the lane, 0.8 m ahead
     capped = _cruise(FollowController(cfg), standing)
-    assert capped.v == pytest.approx(math.sqrt(2 * cfg.max_acc_v * (0.8 - cfg.stop_distance)), rel=1e-6)
+    assert capped.v == pytest.approx(math.sqrt(2 * ROBOT.max_acc_v * (0.8 - cfg.stop_distance)), rel=1e-6)
     beside = np.array([[0.8, 0.8, 0.0, 0.0]])              # outside the clearance, standing
-    assert _cruise(FollowController(cfg), beside).v == pytest.approx(cfg.max_v)
+    assert _cruise(FollowController(cfg), beside).v == pytest.approx(ROBOT.max_v)
     behind = np.array([[-0.8, 0.0, 0.0, 0.0]])
-    assert _cruise(FollowController(cfg), behind).v == pytest.approx(cfg.max_v)
+    assert _cruise(FollowController(cfg), behind).v == pytest.approx(ROBOT.max_v)
 
 
 def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
     cfg = FollowConfig()
     crossing = np.array([[0.9, 0.9, 0.0, -0.8]])           # beside now, in the lane within lookahead
     assert _cruise(FollowController(cfg), crossing).v == pytest.approx(
-        math.sqrt(2 * cfg.max_acc_v * (0.9 - cfg.stop_distance)), rel=1e-6)
+        math.sqrt(2 * ROBOT.max_acc_v * (0.9 - cfg.stop_distance)), rel=1e-6)
     still = _cruise(FollowController(cfg), np.array([[1.5, 0.0, 0.0, 0.0]])).v
     coming = _cruise(FollowController(cfg), np.array([[1.5, 0.0, -1.0, 0.0]])).v
     gap = 1.5 - cfg.stop_distance
-    assert coming == pytest.approx(math.sqrt(1.0 + 2 * cfg.max_acc_v * gap) - 1.0, rel=1e-6)
+    assert coming == pytest.approx(math.sqrt(1.0 + 2 * ROBOT.max_acc_v * gap) - 1.0, rel=1e-6)
     assert coming < still
 
 
@@ -114,6 +115,17 @@ def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_se
     while t < 3.0:
         t += dt
         cmd = controller.step(t, TargetInBase(t - age, np.array([6.0, 0.0]), np.array([0.8, 0.0])), standing)
-    a, gap = cfg.max_acc_v, 0.8 - cfg.stop_distance
+    a, gap = ROBOT.max_acc_v, 0.8 - cfg.stop_distance
     assert cmd.v * age + cmd.v ** 2 / (2 * a) == pytest.approx(gap, rel=1e-6)  # stops in time, no sooner
     assert cmd.v < math.sqrt(2 * a * gap)
+
+
+ROBOT = SafetyConfig()
+
+
+def test_the_robots_limits_bound_the_controllers_own_caps():
+    """max_v 1.2 in a pipeline config cannot drive faster than the robot's 0.8 (the gate's)."""
+    ctl = FollowController(FollowConfig(max_v=1.2, max_w=0.5), SafetyConfig(max_v=0.8, max_acc_v=0.5))
+    assert (ctl.limits.max_v, ctl.limits.max_w, ctl.limits.max_acc_v) == (0.8, 0.5, 0.5)
+    cmds = run(ctl, [lambda t: TargetInBase(t, np.array([8.0, 0.0]), np.array([2.0, 0.0]))] * 200)
+    assert max(c.v for c in cmds) == pytest.approx(0.8)

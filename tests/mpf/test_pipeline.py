@@ -13,7 +13,8 @@ from mpf.camera import D435I_COLOR_640x360, CameraModel, CameraMount
 from mpf.configio import ConfigError
 from mpf.controller.follow import FollowConfig, FollowController, TargetInBase
 from mpf.perception.features import FeatureConfig
-from mpf.pipeline import Pipeline, PipelineConfig, sanitize
+from mpf.pipeline import PipelineConfig, build_pipeline, sanitize
+from mpf.safety import SafetyConfig
 from mpf.types import Detection, Frame, Odometry, Pose2D
 from mpf.variants import load_pipeline_config, variant_config
 
@@ -62,7 +63,7 @@ def test_yaml_config_sets_any_field_over_a_variant(tmp_path):
                     "width_tracker: {observation: {real_width: 0.5}}\n")
     cfg = load_pipeline_config("WIDTH_GRR", path)
     assert cfg.reid.grr.samples.size == 32 and not cfg.reid.grr.samples.long_term
-    assert cfg.controller.max_v == 0.5 and cfg.controller.reverse and cfg.controller.max_w == 1.0
+    assert cfg.controller.max_v == 0.5 and cfg.controller.reverse and cfg.controller.max_w is None
     assert cfg.width_tracker.observation.real_width == 0.5
     for text, message in [("controller: {max_v: 9}\n", "controller.max_v: 9.0 is out of range"),
                           ("controler: {}\n", "controler: unknown field"),
@@ -84,16 +85,16 @@ def test_bad_detections_are_dropped_and_counted():
 
 def test_bad_frames_are_skipped_counted_and_stale_perception_stops_the_robot():
     box = box_at(2.5)
-    pipe = Pipeline(fast_config(), lambda f: [Detection(box.copy(), 0.9)], np.random.default_rng(0))
+    pipe = build_pipeline(fast_config(), np.random.default_rng(0), SafetyConfig())
     t = 0.0
     for _ in range(45):  # 3 s of good frames: a target is selected and followed
-        out = pipe.step(frame(t), t + 0.066, frame(t).odom)
+        out = pipe.step(frame(t), [Detection(box.copy(), 0.9)], t + 0.066, frame(t).odom)
         t += 1 / 15
     assert out.target is not None and out.command.v > 0.1
     wrong = [np.zeros((360, 640), np.uint8), np.zeros((360, 640, 3), np.float32), np.zeros((100, 100, 3), np.uint8)]
     commands = []
     for k in range(30):  # 2 s of broken frames
-        out = pipe.step(frame(t, wrong[k % 3]), t + 0.066, frame(t).odom)
+        out = pipe.step(frame(t, wrong[k % 3]), [Detection(box.copy(), 0.9)], t + 0.066, frame(t).odom)
         assert out.skipped is not None
         commands.append((t + 0.066, out.command))
         t += 1 / 15
@@ -129,7 +130,7 @@ def test_controller_never_exceeds_its_limits_for_any_input(steps):
 
 
 def test_the_robot_side_package_never_imports_the_simulator():
-    code = ("import sys, mpf.pipeline, mpf.variants, mpf.cli, mpf.backends.base; "
+    code = ("import sys, mpf.pipeline, mpf.variants, mpf.cli, mpf.follow_loop, mpf.backends.ros.loop; "
             "bad = [m for m in sys.modules if m == 'mujoco' or m.startswith(('mujoco.', 'sim'))]; "
             "print(bad); sys.exit(1 if bad else 0)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

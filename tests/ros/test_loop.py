@@ -1,5 +1,5 @@
-"""The robot node's follow loop without ROS: frame assembly, stamp matching, watchdogs,
-e-stop and pause, bad input, and the real pipeline driven through it."""
+"""The robot node's message intake and follow loop without ROS: frame assembly, stamp
+matching, watchdogs, e-stop and pause, bad input, and the real pipeline driven through it."""
 import dataclasses
 import math
 
@@ -9,10 +9,11 @@ import pytest
 from mpf.backends import topics
 from mpf.backends.ros.config import RobotNodeConfig
 from mpf.backends.ros.debug_image import draw_debug
-from mpf.backends.ros.loop import ExternalDetections, FollowLoop, Job, JobSlot, OdometryBuffer
+from mpf.backends.ros.loop import Job, JobSlot, OdometryBuffer, RosInputs
 from mpf.camera import D435I_COLOR_640x360, CameraModel, CameraMount
 from mpf.perception.features import FeatureConfig
-from mpf.pipeline import Pipeline, PipelineOutput
+from mpf.follow_loop import FollowLoop
+from mpf.pipeline import PipelineOutput, build_pipeline
 from mpf.types import Command, Detection, Odometry, Pose2D
 from mpf.variants import variant_config
 from tests.ros.test_convert import cloud_msg, image_msg, info_msg, odom_msg
@@ -25,20 +26,31 @@ WANTED = Command(0.5, 0.2)
 class FakePipeline:
     """Records each step; commands WANTED unless held."""
 
-    def __init__(self, detect=None):
-        self.steps, self.detect = [], detect
+    def __init__(self):
+        self.steps = []
 
-    def step(self, frame, now, odom, hold=False):
-        seen = self.detect(frame) if self.detect is not None else None
-        self.steps.append((frame, now, odom, hold, seen))
+    def step(self, frame, detections, now, odom, hold=False, detect_ms=None):
+        self.steps.append((frame, now, odom, hold, detections))
         return PipelineOutput(frame.stamp, Command.zero() if hold else WANTED)
 
+    def command(self, now, odom, hold=False):
+        return Command.zero() if hold else WANTED
 
-def make_loop(external=False, pipeline=None, holder=None, **cfg):
+
+class NodeLoop(RosInputs):
+    """The node's two objects as one: message intake, and the follow loop's e-stop,
+    pause, shutdown and tick."""
+
+    def __getattr__(self, name):
+        return getattr(self.loop, name)
+
+
+def make_loop(external=False, pipeline=None, **cfg):
     warnings = []
-    holder = holder or (ExternalDetections() if external else None)
-    pipeline = pipeline or FakePipeline(holder)
-    loop = FollowLoop(RobotNodeConfig(**cfg), pipeline, CameraMount(), warnings.append, holder)
+    pipeline = pipeline or FakePipeline()
+    node = RobotNodeConfig(**cfg)
+    loop = NodeLoop(node, FollowLoop(pipeline, node.safety), CameraMount(), warnings.append,
+                    None if external else (lambda image: []))
     return loop, pipeline, warnings
 
 
@@ -187,9 +199,8 @@ def test_odometry_buffer_interpolates_and_holds_its_ends():
 
 def test_the_real_pipeline_follows_a_person_walking_ahead_through_the_loop():
     cfg = dataclasses.replace(variant_config("WIDTH_GRR"), features=FeatureConfig(kind="color_histogram"))
-    holder = ExternalDetections()
-    pipeline = Pipeline(cfg, holder, np.random.default_rng(0))
-    loop, _, _ = make_loop(external=True, pipeline=pipeline, holder=holder)
+    pipeline = build_pipeline(cfg, np.random.default_rng(0), RobotNodeConfig().safety)
+    loop, _, _ = make_loop(external=True, pipeline=pipeline)
     camera = CameraModel(K, CameraMount())
     rng = np.random.default_rng(1)
     image = rng.integers(0, 255, size=(K.height, K.width, 3), dtype=np.uint8)

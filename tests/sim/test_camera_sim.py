@@ -22,7 +22,8 @@ def robot_for(tmp_path, seconds=2.0, **camera) -> SimRobot:
 
 def frames_of(robot: SimRobot):
     out = []
-    while (frame := robot.next_frame()) is not None:
+    while (delivery := robot.next_frame()) is not None:
+        frame = delivery.frame
         out.append((robot.now(), frame))
     return out
 
@@ -44,7 +45,8 @@ def test_frame_rate_is_independent_of_physics_and_frames_arrive_after_the_latenc
 def test_frames_carry_the_odometry_of_their_capture_time(tmp_path):
     robot = robot_for(tmp_path, seconds=3.0, latency=0.2)
     moved = []
-    while (frame := robot.next_frame()) is not None:
+    while (delivery := robot.next_frame()) is not None:
+        frame = delivery.frame
         robot.send(Command(0.6, 0.0))
         moved.append((frame.stamp, frame.odom.stamp, robot.odometry().stamp))
     capture, odom_stamp, now = np.array(moved).T

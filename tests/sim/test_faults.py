@@ -142,7 +142,8 @@ def test_extra_latency_delays_every_frame(tmp_path):
     scenario, source = load_scenario(write_scene(tmp_path, {"extra_latency": 0.15}, duration=1.0))
     robot = SimRobot(World(resolve_scenario(scenario, 0), source, 0), seed=0, duration=1.0)
     delays = []
-    while (frame := robot.next_frame()) is not None:
+    while (delivery := robot.next_frame()) is not None:
+        frame = delivery.frame
         delays.append(robot.now() - frame.stamp)
     robot.close()
     assert delays and np.allclose(delays, 0.066 + 0.15, atol=0.0021)
@@ -151,13 +152,13 @@ def test_extra_latency_delays_every_frame(tmp_path):
 def test_odometry_drift_turns_the_reported_heading_only(tmp_path):
     scenario, source = load_scenario(write_scene(tmp_path, {"odometry_yaw_drift": 0.2}, duration=2.0))
     robot = SimRobot(World(resolve_scenario(scenario, 0), source, 0), seed=0, duration=2.0)
-    while (frame := robot.next_frame()) is not None:
+    while (delivery := robot.next_frame()) is not None:
         robot.send(Command(0.3, 0.0))
     true_yaw = robot.world.robot.ground_truth()[0].yaw
     reported = robot.odometry().pose.yaw
     robot.close()
     assert abs(true_yaw) < 0.02 and reported == pytest.approx(0.2 * robot.now(), abs=0.03)
-    assert frame is None
+    assert delivery is None
 
 
 def test_blackout_delivers_no_frame_and_the_command_is_zero_within_0_3_s(tmp_path):

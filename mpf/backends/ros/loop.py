@@ -1,14 +1,14 @@
-"""The robot node's follow loop, free of ROS: message intake, frame assembly, the
-pipeline step, and the gated command of every timer tick.
+"""The robot node's message intake, free of ROS: messages in, frames with their
+detections out to the one ``mpf.follow_loop.FollowLoop``.
 
-The node feeds it messages with their arrival time ``now`` (s, the node's clock) and
-calls ``tick(now)`` at a fixed rate; whatever happens to the inputs, ``tick`` returns a
-command that passed ``SafetyGuard.gate``. A frame reaches the pipeline only with a
-valid camera_info (intrinsics), odometry, a valid image and, with an external detector,
-the detection message of the same stamp; the image watchdog counts such frames only,
-so bad or missing input of any stream stops the robot within ``image_timeout``.
-Methods are thread-safe: callbacks may come from several threads while the pipeline
-step runs (in the node, a worker thread takes jobs from a ``JobSlot``).
+The node feeds ``RosInputs`` messages with their arrival time ``now`` (s, the node's
+clock) and calls ``tick(now)`` (the follow loop's) at a fixed rate; whatever happens to
+the inputs, ``tick`` returns a command that passed ``SafetyGuard.gate``. A frame reaches
+the follow loop only with a valid camera_info (intrinsics), odometry, a valid image and,
+with an external detector, the detection message of the same stamp; the image watchdog
+counts such frames only, so bad or missing input of any stream stops the robot within
+``image_timeout``. Methods are thread-safe: callbacks may come from several threads
+while the pipeline step runs (in the node, a worker thread takes jobs from a ``JobSlot``).
 """
 from __future__ import annotations
 
@@ -24,9 +24,12 @@ from mpf.backends.bag.frames import interpolate_odometry
 from mpf.backends.ros import convert
 from mpf.backends.ros.config import RobotNodeConfig
 from mpf.camera import CameraIntrinsics, CameraModel, CameraMount
-from mpf.pipeline import Pipeline, PipelineOutput
-from mpf.safety import SafetyGuard
+from mpf.follow_loop import FollowLoop
+from mpf.pipeline import PipelineOutput
 from mpf.types import Command, Detection, Frame, Odometry
+
+ImageDetector = Callable[[np.ndarray], list[Detection]]
+"""The node's own detector: (H, W, 3) uint8 RGB image in, person detections out."""
 
 ODOMETRY_HISTORY = 200
 """Odometry messages kept for interpolation (4 s at the Dingo's 50 Hz)."""
@@ -79,17 +82,6 @@ class WarnThrottle:
             self._warn(f"{message}{suffix}")
 
 
-class ExternalDetections:
-    """The pipeline's detector stage when detections come from another node: returns
-    the detections the loop matched to the frame being processed."""
-
-    def __init__(self):
-        self.current: list[Detection] = []
-
-    def __call__(self, frame: Frame) -> list[Detection]:
-        return self.current
-
-
 @dataclass(frozen=True)
 class Job:
     """A frame ready for the pipeline: its detections (external detector), the time (s,
@@ -127,29 +119,23 @@ class JobSlot:
             return job
 
 
-class FollowLoop:
-    """State of the node between messages; see the module docstring."""
+class RosInputs:
+    """Messages of the node between callbacks, turned into the follow loop's inputs;
+    ``detect`` is the node's own detector, None when detections come from another node."""
 
-    def __init__(self, cfg: RobotNodeConfig, pipeline: Pipeline, mount: CameraMount,
-                 warn: Callable[[str], None], external: ExternalDetections | None = None):
+    def __init__(self, cfg: RobotNodeConfig, loop: FollowLoop, mount: CameraMount,
+                 warn: Callable[[str], None], detect: ImageDetector | None = None):
         self.cfg = cfg
+        self.loop = loop
         self.mount = mount
-        self.guard = SafetyGuard(cfg.safety)
         self.rejections = WarnThrottle(warn, cfg.warn_period)
-        self.e_stopped = False
-        self.paused = False
-        self.shutting_down = False
-        self.last_output: PipelineOutput | None = None
-        self._pipeline = pipeline
-        self._external = external
+        self._detect = detect
         self._intrinsics: CameraIntrinsics | None = None
         self._odom = OdometryBuffer()
         self._images: OrderedDict[int, tuple[float, np.ndarray, float]] = OrderedDict()
         self._detections: OrderedDict[int, list[Detection]] = OrderedDict()
-        self._command = Command.zero()
         self._seq = 0
         self._lock = threading.Lock()
-        self._step_lock = threading.Lock()
 
     # --- intake -------------------------------------------------------------------
     def on_camera_info(self, msg, now: float) -> None:
@@ -169,7 +155,7 @@ class FollowLoop:
                 self.rejections(exc.kind, str(exc), now)
                 return
             self._odom.add(odom)
-            self.guard.odom_arrived(now)
+        self.loop.on_odometry(odom, now)
 
     def on_image(self, msg, now: float, compressed: bool = False) -> Job | None:
         """Validate an image; returns the job to process when the frame is complete."""
@@ -187,7 +173,7 @@ class FollowLoop:
                 return None
             key = convert.stamp_key(msg.header.stamp)
             entry = (convert.stamp_seconds(msg.header.stamp), image, now)
-            if self._external is None:
+            if self._detect is not None:
                 return self._job(entry, None, now)
             if key in self._detections:
                 return self._job(entry, self._pop_through(self._detections, key), now)
@@ -208,45 +194,20 @@ class FollowLoop:
             self._keep(self._detections, key, detections)
             return None
 
-    def on_e_stop(self, active: bool) -> None:
-        with self._lock:
-            self.e_stopped = bool(active)
-
-    def on_pause(self, active: bool) -> None:
-        with self._lock:
-            self.paused = bool(active)
-
-    def shutdown(self) -> None:
-        """From now on every tick is a zero command."""
-        with self._lock:
-            self.shutting_down = True
-
     # --- processing ----------------------------------------------------------------
-    def process(self, job: Job, now: float) -> PipelineOutput:
-        """Run the pipeline on ``job`` at ``now`` (s); its command becomes the one the
-        ticks send. Paused or e-stopped, perception runs and the command is zero."""
-        with self._step_lock:
+    def process(self, job: Job, now: float) -> PipelineOutput | None:
+        """Run the follow loop on ``job`` at ``now`` (s) (the node's own detector first,
+        when it has one); its next tick re-predicts from this frame."""
+        detections, detect_ms = job.detections, None
+        if detections is None:
+            start = time.perf_counter()
+            detections = self._detect(job.frame.image)
+            detect_ms = 1000.0 * (time.perf_counter() - start)
+        out = self.loop.on_frame(job.frame, detections, now, detect_ms)
+        if out is not None and out.skipped is not None:
             with self._lock:
-                odom = self._odom.latest
-                hold = self.paused or self.e_stopped or self.shutting_down
-            if self._external is not None:
-                self._external.current = job.detections
-            out = self._pipeline.step(job.frame, now, odom, hold=hold)
-            with self._lock:
-                self.last_output = out
-                self._command = out.command
-                if out.skipped is None:
-                    self.guard.image_arrived(job.ready)
-                else:
-                    self.rejections("frame", f"frame skipped: {out.skipped}", now)
+                self.rejections("frame", f"frame skipped: {out.skipped}", now)
         return out
-
-    def tick(self, now: float) -> tuple[Command, str | None]:
-        """The command to publish at ``now`` (s) and why it is zero (None if it is not forced)."""
-        with self._lock:
-            stop = ("shutdown" if self.shutting_down else "e_stop" if self.e_stopped
-                    else "paused" if self.paused else None)
-            return self.guard.gate(now, self._command, stop)
 
     # --- helpers (called with the lock held) -------------------------------------------
     def _job(self, entry: tuple[float, np.ndarray, float], detections: list[Detection] | None,

@@ -1,4 +1,5 @@
-"""The ROS 1 robot node: rospy subscribers and publishers around ``FollowLoop``.
+"""The ROS 1 robot node: rospy subscribers and publishers around ``mpf.follow_loop.FollowLoop``
+(messages reach it through ``mpf.backends.ros.loop.RosInputs``).
 
 Threads: rospy runs each subscriber's callback in its own thread; the callback that
 completes a frame (image, or detections with an external detector) puts it into a
@@ -21,10 +22,11 @@ from mpf.backends.bag.frames import mount_from_tf
 from mpf.backends.bag.messages import quaternion_matrix
 from mpf.backends.ros import convert
 from mpf.backends.ros.config import RobotNodeConfig
-from mpf.backends.ros.loop import ExternalDetections, FollowLoop, Job, JobSlot
+from mpf.backends.ros.loop import Job, JobSlot, RosInputs
 from mpf.camera import CameraMount
+from mpf.follow_loop import FollowLoop
 from mpf.logio import write_json_atomic
-from mpf.pipeline import Pipeline, PipelineConfig, PipelineOutput
+from mpf.pipeline import PipelineConfig, PipelineOutput, build_pipeline
 
 NODE_NAME = "mpf_robot"
 FINAL_ZEROS = 3
@@ -48,16 +50,14 @@ class RobotNode:
         self._Twist, self._PointStamped, self._String, self._Image = Twist, PointStamped, String, Image
         t = cfg.topics
         self.mount = self._camera_mount()
-        external = ExternalDetections() if cfg.detections_topic is not None else None
-        if external is None:
+        detect = None
+        if cfg.detections_topic is None:
             from mpf.perception.detector import make_detector
 
-            detector = make_detector(pipeline_cfg.detector)
-            detect = lambda frame: detector.detect(frame.image)  # noqa: E731
-        else:
-            detect = external
-        pipeline = Pipeline(pipeline_cfg, detect, np.random.default_rng([cfg.seed, 0x9E1D]))
-        self.loop = FollowLoop(cfg, pipeline, self.mount, rospy.logwarn, external)
+            detect = make_detector(pipeline_cfg.detector).detect
+        pipeline = build_pipeline(pipeline_cfg, np.random.default_rng([cfg.seed, 0x9E1D]), cfg.safety)
+        self.follow = FollowLoop(pipeline, cfg.safety)
+        self.inputs = RosInputs(cfg, self.follow, self.mount, rospy.logwarn, detect)
         self.jobs = JobSlot()
         self._running = True
         self._worker = threading.Thread(target=self._work, name="mpf-pipeline", daemon=True)
@@ -70,20 +70,20 @@ class RobotNode:
         self._publish_lock = threading.Lock()
         self._reason: str | None = "starting"
         self._subs = [
-            rospy.Subscriber(t.camera_info, CameraInfo, lambda m: self.loop.on_camera_info(m, self._now()),
+            rospy.Subscriber(t.camera_info, CameraInfo, lambda m: self.inputs.on_camera_info(m, self._now()),
                              queue_size=1),
-            rospy.Subscriber(t.odometry, Odometry, lambda m: self.loop.on_odometry(m, self._now()), queue_size=10),
+            rospy.Subscriber(t.odometry, Odometry, lambda m: self.inputs.on_odometry(m, self._now()), queue_size=10),
             rospy.Subscriber(t.e_stop, Bool, self._on_e_stop, queue_size=10),
-            rospy.Subscriber(t.pause, Bool, lambda m: self.loop.on_pause(m.data), queue_size=10),
+            rospy.Subscriber(t.pause, Bool, lambda m: self.follow.on_pause(m.data), queue_size=10),
         ]
         compressed = t.transport == "compressed"
         self._subs.append(rospy.Subscriber(
             t.image_topic(), CompressedImage if compressed else Image,
-            lambda m: self.jobs.put(self.loop.on_image(m, self._now(), compressed)),
+            lambda m: self.jobs.put(self.inputs.on_image(m, self._now(), compressed)),
             queue_size=1, buff_size=1 << 24))
-        if external is not None:
+        if detect is None:
             self._subs.append(rospy.Subscriber(
-                cfg.detections_topic, PointCloud2, lambda m: self.jobs.put(self.loop.on_detections(m, self._now())),
+                cfg.detections_topic, PointCloud2, lambda m: self.jobs.put(self.inputs.on_detections(m, self._now())),
                 queue_size=cfg.sync_queue))
         self._timer = rospy.Timer(rospy.Duration(1.0 / cfg.rate), lambda _: self._publish_command())
         self._worker.start()
@@ -122,7 +122,7 @@ class RobotNode:
         return mount
 
     def _on_e_stop(self, msg) -> None:
-        self.loop.on_e_stop(msg.data)
+        self.follow.on_e_stop(msg.data)
         if msg.data:
             self._publish_command()  # stop at once, not at the next tick
 
@@ -130,7 +130,7 @@ class RobotNode:
         """Publish the gated command; log each change of the reason it is zeroed."""
         with self._publish_lock:
             now = self._now()
-            command, reason = self.loop.tick(now)
+            command, reason = self.follow.tick(now)
             if reason != self._reason:
                 self.rospy.loginfo(f"{NODE_NAME}: {'stopped: ' + reason if reason else 'moving'} at {now:.3f}")
                 self._reason = reason
@@ -148,7 +148,7 @@ class RobotNode:
 
     def _run(self, job: Job) -> None:
         start = time.perf_counter()
-        out = self.loop.process(job, self._now())
+        out = self.inputs.process(job, self._now())
         processed = time.perf_counter()
         self._publish_command()
         done = time.perf_counter()
@@ -181,7 +181,7 @@ class RobotNode:
             pass
         for sub in self._subs:
             sub.unregister()
-        self.loop.shutdown()
+        self.follow.shutdown()
         self._running = False
         self._worker.join(5.0)
         self._timer.shutdown()
@@ -205,7 +205,7 @@ class RobotNode:
                 "frames_replaced": self.jobs.replaced,
                 "latency_ready_to_cmd_ms": stat(s["ms_ready_to_cmd"]),
                 "latency_stamp_to_cmd_ms": stat(s["ms_stamp_to_cmd"]),
-                "rejected": dict(self.loop.rejections.counts), "camera_mount": vars(self.mount)}
+                "rejected": dict(self.inputs.rejections.counts), "camera_mount": vars(self.mount)}
 
 
 def run_node(cfg: RobotNodeConfig, pipeline_cfg: PipelineConfig, stats_path: str | None = None) -> int:

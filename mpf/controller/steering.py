@@ -1,0 +1,50 @@
+"""The following controller on the latest estimates, predicted to the moment of command.
+
+Every follower (the pipeline, the simulator's oracle and state-mode followers) keeps its
+estimates here: the target (odom frame, stamped) and the other people (odom position
+and velocity at their stamp). ``command(now, odom)`` predicts them to ``now`` at
+constant velocity and sees them from the odometry pose ``odom``, so it can be called
+between frames (at the follow loop's tick rate) as well as at them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from mpf.controller.follow import FollowController, TargetInBase
+from mpf.tracker.geometry import odom_to_base, rotation2d
+from mpf.types import Command, Odometry, TargetEstimate
+
+MAX_PREDICTION = 0.5
+"""Longest time (s) another person's last position is extrapolated at her last velocity."""
+
+
+class Steering:
+    """Estimates and the controller that follows them; ``others`` maps an id to
+    (stamp s, (2,) odom position m, (2,) odom velocity m/s)."""
+
+    def __init__(self, controller: FollowController):
+        self.controller = controller
+        self.target: TargetEstimate | None = None
+        self.others: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
+
+    def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:
+        """The controller's command at ``now`` (s); with ``hold`` zero (and the controller
+        reset). Every other person ahead caps the speed as the target does."""
+        if hold:
+            self.controller.reset()
+            return Command.zero()
+        rotation = rotation2d(odom.pose.yaw)
+        others = [np.concatenate([odom_to_base(position + velocity * min(max(now - stamp, 0.0), MAX_PREDICTION),
+                                               odom.pose)[0], rotation.T @ velocity])
+                  for stamp, position, velocity in self.others.values()]
+        return self.controller.step(now, target_in_base(self.target, now, odom), np.array(others).reshape(-1, 4))
+
+
+def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:
+    """The target predicted to ``now`` at constant velocity, seen from the robot's
+    current odometry pose (compensates the camera latency and the robot's own motion)."""
+    if target is None:
+        return None
+    position = target.position + target.velocity * max(now - target.stamp, 0.0)
+    return TargetInBase(target.stamp, odom_to_base(position, odom.pose)[0],
+                        rotation2d(odom.pose.yaw).T @ target.velocity)
