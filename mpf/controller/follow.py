@@ -74,11 +74,12 @@ v = clip(0.1 (x - 1.0), 0, 0.1) while |bearing| < 45 deg, no reversing, 0.5 s st
 
 @dataclass(frozen=True)
 class TargetInBase:
-    """Target position (m) and optional velocity (m/s) in base_link at ``stamp`` (s)."""
+    """Target position (m) and optional velocity (m/s) in base_link at ``stamp`` (s):
+    (2,) arrays or (x, y) tuples."""
 
     stamp: float
-    position: np.ndarray
-    velocity: np.ndarray | None = None
+    position: np.ndarray | tuple[float, float]
+    velocity: np.ndarray | tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -120,8 +121,8 @@ class FollowController:
 
     def step(self, now: float, target: TargetInBase | None, others: np.ndarray | None = None) -> Command:
         """Command at time ``now`` (s) given the latest estimate (None: no target) and the
-        other people ``others``: (N, 4) rows x, y (m), vx, vy (m/s, world velocity in
-        base_link axes), or None."""
+        other people ``others``: N rows x, y (m), vx, vy (m/s, world velocity in
+        base_link axes), as an (N, 4) array or a list of 4-tuples, or None."""
         dt = 0.0 if self._last_time is None else max(now - self._last_time, 0.0)
         self._last_time = now
         if target is not None and now - target.stamp <= self.cfg.stale_after:
@@ -129,7 +130,8 @@ class FollowController:
             age = max(now - target.stamp, 0.0)
             wanted = self._follow(target, dt, age)
             if others is not None and len(others):
-                wanted = Command(min(wanted.v, self._speed_before(np.asarray(others, dtype=float), age)), wanted.w)
+                rows = others.tolist() if isinstance(others, np.ndarray) else others
+                wanted = Command(min(wanted.v, self._speed_before(rows, age)), wanted.w)
         else:
             self._distance.reset()
             self._heading.reset()
@@ -162,16 +164,16 @@ class FollowController:
         b = a * delay + closing
         return math.sqrt(b * b + 2.0 * a * gap) - b
 
-    def _speed_before(self, others: np.ndarray, age: float) -> float:
+    def _speed_before(self, others: list, age: float) -> float:
         """Speed cap (m/s) from the people ahead within ``clearance`` of the centre line
-        now or ``lookahead`` seconds on, seen in estimates ``age`` s old."""
+        now or ``lookahead`` seconds on (or crossing it), seen in estimates ``age`` s old."""
         cfg = self.cfg
-        later = others[:, 1] + others[:, 3] * cfg.lookahead
-        in_lane = (np.abs(others[:, 1]) < cfg.clearance) | (np.abs(later) < cfg.clearance) \
-            | (np.sign(others[:, 1]) != np.sign(later))
         cap = math.inf
-        for x, _, vx, _ in others[(others[:, 0] > 0.0) & in_lane]:
-            cap = min(cap, self._stopping_speed(float(x), max(-float(vx), 0.0), age))
+        for x, y, vx, vy in others:  # a few rows: plain floats beat numpy here
+            later = y + vy * cfg.lookahead
+            if x > 0.0 and (abs(y) < cfg.clearance or abs(later) < cfg.clearance
+                            or _sign(y) != _sign(later)):
+                cap = min(cap, self._stopping_speed(x, max(-vx, 0.0), age))
         return cap
 
     def _lost(self, now: float) -> Command:
@@ -188,6 +190,10 @@ class FollowController:
         v = _clip(v, self._last.v - cfg.max_acc_v * dt, self._last.v + cfg.max_acc_v * dt)
         w = _clip(w, self._last.w - cfg.max_acc_w * dt, self._last.w + cfg.max_acc_w * dt)
         return Command(v, w)
+
+
+def _sign(value: float) -> int:
+    return (value > 0.0) - (value < 0.0)
 
 
 def _clip(value: float, lo: float, hi: float) -> float:

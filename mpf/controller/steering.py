@@ -8,10 +8,9 @@ between frames (at the follow loop's tick rate) as well as at them.
 """
 from __future__ import annotations
 
-import numpy as np
+import math
 
 from mpf.controller.follow import FollowController, TargetInBase
-from mpf.tracker.geometry import odom_to_base, rotation2d
 from mpf.types import Command, Odometry, TargetEstimate
 
 MAX_PREDICTION = 0.5
@@ -20,7 +19,7 @@ MAX_PREDICTION = 0.5
 
 class Steering:
     """Estimates and the controller that follows them; ``others`` maps an id to
-    (stamp s, (2,) odom position m, (2,) odom velocity m/s)."""
+    (stamp s, odom position (x, y) m, odom velocity (vx, vy) m/s)."""
 
     def __init__(self, controller: FollowController):
         self.controller = controller
@@ -33,11 +32,14 @@ class Steering:
         if hold:
             self.controller.reset()
             return Command.zero()
-        rotation = rotation2d(odom.pose.yaw)
-        others = [np.concatenate([odom_to_base(position + velocity * min(max(now - stamp, 0.0), MAX_PREDICTION),
-                                               odom.pose)[0], rotation.T @ velocity])
-                  for stamp, position, velocity in self.others.values()]
-        return self.controller.step(now, target_in_base(self.target, now, odom), np.array(others).reshape(-1, 4))
+        pose = odom.pose
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        others = []
+        for stamp, (px, py), (vx, vy) in self.others.values():  # a few people: plain floats
+            age = min(max(now - stamp, 0.0), MAX_PREDICTION)
+            dx, dy = px + vx * age - pose.x, py + vy * age - pose.y
+            others.append((c * dx + s * dy, c * dy - s * dx, c * vx + s * vy, c * vy - s * vx))
+        return self.controller.step(now, target_in_base(self.target, now, odom), others)
 
 
 def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:
@@ -45,6 +47,8 @@ def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) ->
     current odometry pose (compensates the camera latency and the robot's own motion)."""
     if target is None:
         return None
-    position = target.position + target.velocity * max(now - target.stamp, 0.0)
-    return TargetInBase(target.stamp, odom_to_base(position, odom.pose)[0],
-                        rotation2d(odom.pose.yaw).T @ target.velocity)
+    pose, age = odom.pose, max(now - target.stamp, 0.0)
+    (px, py), (vx, vy) = target.position.tolist(), target.velocity.tolist()
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    dx, dy = px + vx * age - pose.x, py + vy * age - pose.y
+    return TargetInBase(target.stamp, (c * dx + s * dy, c * dy - s * dx), (c * vx + s * vy, c * vy - s * vx))

@@ -17,9 +17,13 @@ shares weighted by each step's duration::
 occlusion, sim.kinematic.visibility) or the pipeline's target_lost_seconds (``full``
 mode). A trial's value is the mean J over its (scenario, seed) episodes.
 
-``state`` mode drives FollowController with the env's noisy ground-truth target
-(PersonFollowingEnv, obs_mode "state": no rendering, no latency) in the kinematic world
-(sim.kinematic, no MuJoCo stepping) or, with physics "mujoco", the MuJoCo world;
+``state`` mode drives the robot node's follow loop (mpf.follow_loop.FollowLoop: the
+pipeline's controller and caps for other people, mpf.controller.steering, within the
+robot's limits and through its SafetyGuard) with a follower of the env's noisy
+ground-truth target (sim.followers.StateFollower; PersonFollowingEnv, obs_mode "state":
+no rendering, no latency), ticked once per frame (15 Hz, not the node's 20 Hz: the
+state env steps frame by frame), in the kinematic world (sim.kinematic, no MuJoCo
+stepping) or, with physics "mujoco", the MuJoCo world;
 ``full`` mode runs the real pipeline through sim.episode.run_episode and reads its
 groundtruth.csv.
 """
@@ -34,8 +38,10 @@ from pathlib import Path
 
 import numpy as np
 
-from mpf.controller.follow import FollowController, TargetInBase
+from mpf.backends.ros.config import RobotNodeConfig
+from mpf.follow_loop import FollowLoop
 from mpf.pipeline import PipelineConfig
+from sim.followers import StateFollower
 from sim.gym.observations import StateNoise
 
 COMPONENTS = ("distance_error_m", "outside_band_share", "lost_share", "wrong_person_share",
@@ -106,29 +112,35 @@ def cost(parts: dict[str, float], weights: ObjectiveWeights) -> float:
 
 
 def state_traces(scenario: str, seeds: list[int], config: PipelineConfig, noise: StateNoise,
-                 seconds: float | None, physics: str = "kinematic") -> list[EpisodeTrace]:
-    """Episodes of FollowController (config.controller) on the noisy ground truth, in
-    the ``physics`` world ("kinematic" or "mujoco")."""
+                 seconds: float | None, physics: str = "kinematic",
+                 robot: RobotNodeConfig = RobotNodeConfig()) -> list[EpisodeTrace]:
+    """Episodes of the follow loop of ``robot`` with config.controller on the noisy
+    ground truth, in the ``physics`` world ("kinematic" or "mujoco")."""
     from sim.gym.env import PersonFollowingEnv
 
     env = PersonFollowingEnv(scenario, obs_mode="state", lost_limit=math.inf, duration=seconds, noise=noise,
                              physics=physics)
     try:
-        return [_state_episode(env, seed, config) for seed in seeds]
+        return [_state_episode(env, seed, config, robot) for seed in seeds]
     finally:
         env.close()
 
 
-def _state_episode(env, seed: int, config: PipelineConfig) -> EpisodeTrace:
+def _state_episode(env, seed: int, config: PipelineConfig, robot: RobotNodeConfig) -> EpisodeTrace:
     obs, info = env.reset(seed=seed)
-    follow = env.world.scenario.follow
-    controller = FollowController(dataclasses.replace(config.controller, distance=follow.distance))
+    world = env.world
+    follow = world.scenario.follow
+    follower = StateFollower(world, dataclasses.replace(config.controller, distance=follow.distance), robot.safety)
+    loop = FollowLoop(follower, robot.safety)
     rows, lost, contacts, touching = [], 0.0, 0, False
     while True:
-        target = None
-        if obs["has_target"]:
-            target = TargetInBase(info["time"], obs["target"][:2].astype(float), obs["target"][2:].astype(float))
-        command = controller.step(info["time"], target)
+        now = info["time"]
+        if loop.paused != (now < follow.start_after):
+            loop.on_pause(not loop.paused)
+        loop.on_odometry(world.robot.odometry(), now)
+        follower.observe(obs, now)
+        loop.on_frame(None, [], now)
+        command, _ = loop.tick(now)
         obs, _, terminated, truncated, info = env.step(np.array([command.v, command.w], np.float32))
         if not info["holding"]:
             dt = info["time"] - (rows[-1][0] if rows else follow.start_after)
