@@ -69,6 +69,10 @@ def _add_regress(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--suite", default="default", help="suite name in the suites file (default: default)")
     p.add_argument("--seeds", type=int, default=None, help="run seeds 0..K-1 of every entry instead of its list")
     p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2); 1 runs the episodes in this process")
+    p.add_argument("--engine", default="local",
+                   help="local: --jobs processes here (default); dask: one Dask task per episode ([cluster] extra)")
+    p.add_argument("--address", default=None,
+                   help="Dask scheduler tcp://HOST:PORT for --engine dask (default: a local cluster of --jobs workers)")
     p.add_argument("--out", default="runs/regress",
                    help="folder of report.md, report.json and the episodes' runs (default runs/regress)")
     p.add_argument("--baseline", default=None, help="thresholds file (default experiments/regression/baseline.yaml)")

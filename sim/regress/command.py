@@ -11,7 +11,7 @@ from tqdm import tqdm
 from mpf.configio import ConfigError
 from sim.regress.baseline import BASELINE_FILE, check_episode, load_baseline, updated, write_baseline
 from sim.regress.report import EpisodeResult, console_table, write_report
-from sim.regress.runner import run_jobs
+from sim.regress.engines import Engine, make_engine
 from sim.regress.faults import fault_checks, load_faults
 from sim.regress.suites import ORACLE, SUITES_FILE, load_suite, suite_jobs
 
@@ -33,23 +33,24 @@ class RegressResult:
 
 def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None = None,
               baseline_file: str | Path = BASELINE_FILE, suites_file: str | Path = SUITES_FILE,
-              update_baseline: bool = False, progress: bool = True) -> RegressResult:
-    """Run a suite's episodes (``jobs`` = 1: in this process), compare them with the
-    baseline (rewritten first from this run with ``update_baseline``) and write
-    report.md and report.json into ``out``. Bad suite or baseline files raise
-    ConfigError before any episode runs."""
+              update_baseline: bool = False, progress: bool = True, engine: Engine | None = None) -> RegressResult:
+    """Run a suite's episodes on ``engine`` (default: ``jobs`` local processes; 1: in this
+    process), compare them with the baseline (rewritten first from this run with
+    ``update_baseline``) and write report.md and report.json into ``out``. Bad suite or
+    baseline files raise ConfigError before any episode runs."""
     for flag, value in (("--jobs", jobs), ("--seeds", seeds)):
         if value is not None and value < 1:
             raise ConfigError(flag, "", f"{value} is not allowed; need at least 1")
     suite = load_suite(suite_name, suites_file)
     baseline = load_baseline(baseline_file)
     job_list = suite_jobs(suite, seeds)
+    engine = engine or make_engine("local", jobs)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     outcomes = {}
     with tqdm(total=len(job_list), unit="episode", disable=not progress, desc=f"regress {suite_name}") as bar:
-        for outcome in run_jobs(job_list, out, jobs):
+        for outcome in engine(job_list, out):
             outcomes[outcome.job] = outcome
             bar.set_postfix_str(f"{outcome.job.name} {'ok' if outcome.error is None else 'FAILED'}")
             bar.update()
@@ -78,8 +79,9 @@ def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None
 def regress_command(args: argparse.Namespace) -> int:
     """Run ``mpf regress``; 0 when every episode passes, 1 otherwise (ConfigError propagates)."""
     baseline = args.baseline or str(BASELINE_FILE)
+    engine = make_engine(args.engine, args.jobs, args.address)
     run = run_suite(args.suite, args.out, args.jobs, args.seeds, baseline, args.suites_file or str(SUITES_FILE),
-                    args.update_baseline, progress=not args.quiet)
+                    args.update_baseline, progress=not args.quiet, engine=engine)
     print(console_table(run.results))
     if args.update_baseline:
         done = not any(r.outcome.error for r in run.results)

@@ -79,6 +79,9 @@ def markdown(suite: str, results: list[EpisodeResult], wall: float) -> str:
              f"{sum(r.passed for r in results)}/{len(results)} episodes pass; wall time {wall:.1f} s.", "",
              "| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
     lines += ["| " + " | ".join(row) + " |" for row in rows[1:]]
+    retried = [f"{r.outcome.job.name} ({r.outcome.attempts} attempts)" for r in results if r.outcome.attempts > 1]
+    if retried:
+        lines += ["", "Retried after a lost worker: " + ", ".join(retried) + "."]
     if failures:
         lines += ["", "## Failures", ""] + [f"- {line}" for line in failures]
     return "\n".join(lines) + "\n"
@@ -96,7 +99,7 @@ def as_json(suite: str, baseline: str, results: list[EpisodeResult], wall: float
             "failures": [line for r in results for line in r.failures()],
             "episodes": [{"scenario": r.outcome.job.scenario, "variant": r.outcome.job.variant,
                           "fault": r.outcome.job.fault, "seed": r.outcome.job.seed, "seconds": r.outcome.job.seconds,
-                          "passed": r.passed, "error": r.outcome.error,
+                          "passed": r.passed, "error": r.outcome.error, "attempts": r.outcome.attempts,
                           "checks": [check(c) for c in r.checks], "metrics": r.outcome.metrics,
                           "timing": r.outcome.timing}
                          for r in results]}

@@ -22,12 +22,23 @@ WORKER_ENV = {"LP_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 @dataclass(frozen=True)
 class Outcome:
     """A finished episode: its metrics.json and timing.json, or the one-line error that
-    ended it."""
+    ended it; ``attempts`` > 1 when a lost worker made it run again."""
 
     job: Job
     metrics: dict | None
     error: str | None
     timing: dict | None = None
+    attempts: int = 1
+
+
+def one_line(exc: BaseException) -> str:
+    """``Type: message`` on one line."""
+    return f"{type(exc).__name__}: {' '.join(str(exc).split()) or '(no message)'}"
+
+
+def lost(job: Job, exc: BaseException) -> Outcome:
+    """The outcome of an episode whose worker failed (e.g. killed by a signal)."""
+    return Outcome(job, None, "worker failed: " + one_line(exc))
 
 
 def init_worker() -> None:
@@ -51,8 +62,7 @@ def run_job(job: Job, out: Path) -> Outcome:
                                       overlay_name=f"fault {job.fault}")
         return Outcome(job, metrics, None, timing)
     except Exception as exc:  # noqa: BLE001 - an episode's failure is reported, not raised
-        message = " ".join(str(exc).split()) or "(no message)"
-        return Outcome(job, None, f"{type(exc).__name__}: {message}")
+        return Outcome(job, None, one_line(exc))
 
 
 def run_jobs(jobs: list[Job], out: Path, workers: int) -> Iterator[Outcome]:
@@ -68,4 +78,4 @@ def run_jobs(jobs: list[Job], out: Path, workers: int) -> Iterator[Outcome]:
             try:
                 yield future.result()
             except Exception as exc:  # noqa: BLE001 - e.g. a worker killed by a signal
-                yield Outcome(futures[future], None, f"worker failed: {type(exc).__name__}: {exc}")
+                yield lost(futures[future], exc)
