@@ -61,8 +61,19 @@ def test_image_fields_round_trip():
     assert np.array_equal(convert.image_from_msg(msg), RGB)
 
 
+def test_mono8_decodes_to_grey_rgb_in_the_node_and_the_bag_reader_alike():
+    from mpf.backends.bag.messages import IMAGE, decode_image
+
+    grey = RGB[:, :, :1]
+    msg = NS(header=NS(stamp=stamp(1.0)), encoding="mono8", width=RGB.shape[1], height=RGB.shape[0],
+             step=RGB.shape[1], data=grey.tobytes())
+    expected = np.repeat(grey, 3, axis=2)
+    assert np.array_equal(convert.image_from_msg(msg), expected)
+    assert np.array_equal(decode_image(msg, IMAGE), expected)
+
+
 @pytest.mark.parametrize("change, problem", [
-    (dict(encoding="mono8"), "encoding"),
+    (dict(encoding="bayer_rggb8"), "encoding"),
     (dict(encoding="16UC1"), "encoding"),
     (dict(width=0), "size"),
     (dict(step=10), "size"),

@@ -27,8 +27,6 @@ POINT_CLOUD = "sensor_msgs/msg/PointCloud2"
 STRING = "std_msgs/msg/String"
 IMAGE_TYPES = (COMPRESSED_IMAGE, IMAGE)
 
-RAW_ENCODINGS = {"rgb8": 3, "bgr8": 3, "mono8": 1}
-"""sensor_msgs/Image encodings the reader decodes, with their channel counts."""
 
 
 @lru_cache(maxsize=1)
@@ -170,27 +168,15 @@ def string(text: str):
 # ---- decoders ---------------------------------------------------------------------
 
 def decode_image(msg, msgtype: str) -> np.ndarray:
-    """CompressedImage (jpeg/png) or Image (rgb8/bgr8/mono8) -> (H, W, 3) uint8 RGB.
-
-    Raises ValueError for an unsupported encoding or undecodable data.
+    """CompressedImage (jpeg/png) or Image (rgb8/bgr8/mono8) -> (H, W, 3) uint8 RGB, by
+    the node's own readers (mpf.backends.ros.convert: one behaviour for live and recorded
+    images). Raises ValueError (convert.BadInput) for an unsupported encoding or bad data.
     """
-    data = np.asarray(msg.data, dtype=np.uint8)
+    from mpf.backends.ros import convert
+
     if msgtype == COMPRESSED_IMAGE:
-        bgr = cv2.imdecode(data, cv2.IMREAD_COLOR) if data.size else None
-        if bgr is None:
-            raise ValueError(f"undecodable {msg.format or 'compressed'} image ({data.size} bytes)")
-        return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
-    channels = RAW_ENCODINGS.get(msg.encoding)
-    if channels is None:
-        raise ValueError(f"image encoding {msg.encoding!r} is not supported; "
-                         f"use one of {', '.join(RAW_ENCODINGS)}")
-    h, w, step = int(msg.height), int(msg.width), int(msg.step)
-    if h == 0 or w == 0 or step < w * channels or data.size < h * step:
-        raise ValueError(f"image data of {data.size} bytes does not hold {w}x{h} {msg.encoding}")
-    pixels = data[:h * step].reshape(h, step)[:, :w * channels].reshape(h, w, channels)
-    if msg.encoding == "mono8":
-        return np.repeat(pixels, 3, axis=2)
-    return np.ascontiguousarray(pixels[:, :, ::-1] if msg.encoding == "bgr8" else pixels)
+        return convert.image_from_compressed(msg)
+    return convert.image_from_msg(msg)
 
 
 def intrinsics_from_info(msg) -> CameraIntrinsics:

@@ -16,8 +16,9 @@ from mpf.backends.bag.messages import quaternion_yaw
 from mpf.camera import CameraIntrinsics
 from mpf.types import Detection, Odometry, Pose2D
 
-IMAGE_ENCODINGS = ("rgb8", "bgr8")
-"""sensor_msgs/Image encodings the node accepts."""
+IMAGE_ENCODINGS = {"rgb8": 3, "bgr8": 3, "mono8": 1}
+"""sensor_msgs/Image encodings accepted (the node's and the bag reader's alike), with their
+channel counts; mono8 becomes grey RGB."""
 
 
 class BadInput(ValueError):
@@ -45,17 +46,19 @@ def time_fields(seconds: float) -> tuple[int, int]:
 
 
 def image_from_msg(msg) -> np.ndarray:
-    """sensor_msgs/Image (rgb8 or bgr8) -> (H, W, 3) uint8 RGB array (a copy)."""
-    if msg.encoding not in IMAGE_ENCODINGS:
+    """sensor_msgs/Image (rgb8, bgr8 or mono8) -> (H, W, 3) uint8 RGB array (a copy)."""
+    channels = IMAGE_ENCODINGS.get(msg.encoding)
+    if channels is None:
         raise BadInput("image", f"encoding {msg.encoding!r} is not one of {', '.join(IMAGE_ENCODINGS)}")
     width, height, step = int(msg.width), int(msg.height), int(msg.step)
-    if width <= 0 or height <= 0 or step < 3 * width:
-        raise BadInput("image", f"size {width}x{height} with row step {step} is not a colour image")
-    data = bytes(msg.data)
-    if len(data) != step * height:
-        raise BadInput("image", f"holds {len(data)} bytes, expected {step} x {height}")
-    rows = np.frombuffer(data, np.uint8).reshape(height, step)
-    image = rows[:, :3 * width].reshape(height, width, 3)
+    if width <= 0 or height <= 0 or step < channels * width:
+        raise BadInput("image", f"size {width}x{height} with row step {step} does not hold {msg.encoding}")
+    data = np.frombuffer(bytes(msg.data), np.uint8)
+    if data.size != step * height:
+        raise BadInput("image", f"holds {data.size} bytes, expected {step} x {height}")
+    image = data.reshape(height, step)[:, :channels * width].reshape(height, width, channels)
+    if msg.encoding == "mono8":
+        return np.repeat(image, 3, axis=2)
     return np.ascontiguousarray(image[:, :, ::-1] if msg.encoding == "bgr8" else image)
 
 
