@@ -58,7 +58,9 @@ def _add_tune(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--holdout-seeds", type=int, default=3,
                    help="held-out episodes per scenario, seeds 1000..1000+K-1 (default 3)")
     p.add_argument("--seconds", type=float, default=None, help="sim seconds per episode (default: the scenario's)")
-    p.add_argument("--storage", default="runs/tune", help="folder of the studies (default runs/tune)")
+    p.add_argument("--storage", default="runs/tune",
+                   help="folder of the studies (default runs/tune), or a shared database postgresql://USER@HOST:PORT/DB "
+                        "([cluster] extra; the study's files then go to runs/tune/NAME/)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--plot", action="store_true", help="also write the optimisation history as history.png")
 

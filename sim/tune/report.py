@@ -16,6 +16,7 @@ from mpf.logio import write_json_atomic, write_text_atomic
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import COMPONENTS
 from sim.tune.space import apply, load_space, nested
+from sim.tune.storage import open_store
 from sim.tune.study import DEFAULT_VARIANT, TuneSettings, check_settings, evaluate, open_study, run_workers
 
 DEFAULT_PARAMS = Path(__file__).resolve().parents[2] / "experiments" / "configs" / "tune_controller.yaml"
@@ -71,6 +72,7 @@ def tune(settings: TuneSettings, plot: bool = False) -> dict:
     check_settings(settings)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     start = time.perf_counter()
+    where = open_store(settings.storage, settings.study).describe()  # a bad URL fails here, first
     study = open_study(settings)
     before = sum(t.state is TrialState.COMPLETE for t in study.get_trials(deepcopy=False))
     run_workers(settings)
@@ -82,7 +84,7 @@ def tune(settings: TuneSettings, plot: bool = False) -> dict:
     best_eval = evaluate(settings, apply(base, best.params), heldout)
     folder = settings.folder
     write_best_config(settings, best.params, folder / "best.yaml")
-    files = {"journal": str(folder / "journal.log"), "best_config": str(folder / "best.yaml"),
+    files = {"storage": where, "best_config": str(folder / "best.yaml"),
              "summary": str(folder / "summary.json")}
     if plot:
         plot_history(study, folder / "history.png")
@@ -124,7 +126,7 @@ def tune_command(args: argparse.Namespace) -> int:
     settings = TuneSettings(
         study=args.study, scenarios=tuple(s for s in args.scenarios.split(",") if s), trials=args.trials,
         space=load_space(args.params or DEFAULT_PARAMS), config=Path(args.config) if args.config else None,
-        storage=Path(args.storage), jobs=args.jobs, mode=args.mode, seeds=args.seeds,
+        storage=args.storage, jobs=args.jobs, mode=args.mode, seeds=args.seeds,
         holdout_seeds=args.holdout_seeds, seconds=args.seconds, seed=args.seed)
     print_summary(tune(settings, plot=args.plot))
     return 0

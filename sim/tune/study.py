@@ -1,10 +1,12 @@
 """A persistent, resumable Optuna study over pipeline parameters (``mpf tune``).
 
 The study lives in ``<storage>/<study>/journal.log`` (Optuna's JournalStorage on a
-file; safe for several processes). Workers take trials under a file lock until the
-study holds ``trials`` completed (or live running) trials, so a killed run resumes
-with its finished trials kept, and ``--jobs 2`` runs two processes on one study.
-A running trial whose process is gone (a killed run) is marked failed and replaced.
+file; safe for several processes on one machine) or in a PostgreSQL database (storage
+a postgresql:// URL; processes on many machines): sim.tune.storage. Workers take trials
+under the store's lock until the study holds ``trials`` completed trials, so a killed
+run resumes with its finished trials kept, and ``--jobs 2`` or several ``mpf tune``
+processes run on one study. A running trial whose worker is gone (a killed run) is
+marked failed and replaced.
 Each trial samples with a TPE sampler seeded from (seed, trial number): the same trial
 order gives the same parameters. A new study's first trial is the base config's own
 values (the defaults), so the history starts from them.
@@ -12,13 +14,10 @@ values (the defaults), so the history starts from them.
 from __future__ import annotations
 
 import dataclasses
-import fcntl
 import hashlib
 import json
 import multiprocessing
-import os
 import re
-import socket
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,7 +25,6 @@ from typing import Any, Literal
 
 import numpy as np
 import optuna
-from optuna.storages.journal import JournalFileBackend, JournalStorage
 from optuna.trial import TrialState
 
 from mpf.configio import ConfigError
@@ -34,6 +32,9 @@ from mpf.pipeline import PipelineConfig
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import COMPONENTS, components, cost, full_traces, state_traces
 from sim.tune.space import SearchSpace, apply
+from sim.tune.storage import DatabaseStore, JournalStore, is_database, open_store
+
+Store = JournalStore | DatabaseStore
 
 DEFAULT_VARIANT = "WIDTH_GRR"
 """Pipeline variant the base config starts from (a --config file may name another)."""
@@ -44,6 +45,10 @@ MAX_TUNING_SEEDS = 100
 STARTUP_TRIALS = 5
 """Random trials before TPE models the history."""
 STUDY_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
+DATABASE_FILES = Path("runs/tune")
+"""Folder of best.yaml and summary.json of studies in a database."""
+WAIT_S = 1.0
+"""Poll interval (s) of a worker waiting for the others' last running trials."""
 
 
 @dataclass(frozen=True)
@@ -55,7 +60,8 @@ class TuneSettings:
     trials: int
     space: SearchSpace
     config: Path | None = None
-    storage: Path = Path("runs/tune")
+    storage: Path | str = Path("runs/tune")
+    """Folder of the studies' journals, or a postgresql:// URL (sim.tune.storage)."""
     jobs: int = 1
     mode: Literal["state", "full"] = "state"
     seeds: int = 3
@@ -67,7 +73,8 @@ class TuneSettings:
 
     @property
     def folder(self) -> Path:
-        return self.storage / self.study
+        """The study's files: ``<storage>/<study>``; with a database, ``runs/tune/<study>``."""
+        return (DATABASE_FILES if is_database(self.storage) else Path(self.storage)) / self.study
 
     def base(self) -> PipelineConfig:
         return load_pipeline_config(DEFAULT_VARIANT, self.config)
@@ -105,10 +112,6 @@ def parameter_values(config: PipelineConfig, paths: list[str]) -> dict[str, Any]
     return values
 
 
-def _storage(settings: TuneSettings) -> JournalStorage:
-    return JournalStorage(JournalFileBackend(str(settings.folder / "journal.log")))
-
-
 def _fingerprint(settings: TuneSettings) -> dict:
     """What the objective depends on; a study refuses to resume under other settings."""
     return {"scenarios": list(settings.scenarios), "mode": settings.mode, "seeds": settings.seeds,
@@ -120,82 +123,61 @@ def _fingerprint(settings: TuneSettings) -> dict:
 
 
 def open_study(settings: TuneSettings) -> optuna.Study:
-    """Create the study (first trial: the base config's values) or check and load it."""
+    """Create the study (first trial: the base config's values) or check and load it,
+    under the store's lock (several processes may open it at once)."""
     settings.folder.mkdir(parents=True, exist_ok=True)
-    storage = _storage(settings)
+    store = open_store(settings.storage, settings.study)
     fingerprint = json.loads(json.dumps(_fingerprint(settings)))
-    study = optuna.create_study(storage=storage, study_name=settings.study, direction="minimize",
-                                load_if_exists=True)
-    stored = study.user_attrs.get("settings")
-    if stored is None:
-        study.set_user_attr("settings", fingerprint)
-        base = parameter_values(settings.base(), [p.path for p in settings.space.params])
-        inside = {p.path: base[p.path] for p in settings.space.params if p.contains(base[p.path])}
-        study.enqueue_trial(inside, user_attrs={"baseline": True})
-    elif stored != fingerprint:
+    with store.lock():
+        study = optuna.create_study(storage=store.storage, study_name=settings.study, direction="minimize",
+                                    load_if_exists=True)
+        stored = study.user_attrs.get("settings")
+        if stored is None:
+            study.set_user_attr("settings", fingerprint)
+            base = parameter_values(settings.base(), [p.path for p in settings.space.params])
+            inside = {p.path: base[p.path] for p in settings.space.params if p.contains(base[p.path])}
+            study.enqueue_trial(inside, user_attrs={"baseline": True})
+    if stored is not None and stored != fingerprint:
         changed = ", ".join(k for k in fingerprint if stored.get(k) != fingerprint[k])
-        raise ConfigError(f"--study {settings.study}", "", f"exists in {settings.folder} with other "
+        raise ConfigError(f"--study {settings.study}", "", f"exists in {settings.storage} with other "
                           f"settings ({changed}); use another --study or --storage")
     return study
 
 
-def _process_token() -> str:
-    """host:pid:start-time of this process (a reused pid has another start time)."""
-    pid = os.getpid()
-    with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-        start = f.read().rsplit(")", 1)[1].split()[19]
-    return f"{socket.gethostname()}:{pid}:{start}"
-
-
-def _alive(token: str | None) -> bool:
-    if token is None:
-        return False
-    host, pid, start = token.rsplit(":", 2)
-    if host != socket.gethostname():
-        return True  # cannot tell: assume another machine still runs it
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            return f.read().rsplit(")", 1)[1].split()[19] == start
-    except (FileNotFoundError, IndexError):
-        return False
-
-
-def _take_trial(settings: TuneSettings, storage: JournalStorage) -> optuna.Trial | None:
-    """Under the study's lock: fail dead running trials, then ask for a new trial unless
-    the study already holds ``trials`` completed or live ones."""
-    with open(settings.folder / "ask.lock", "a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        study = optuna.load_study(study_name=settings.study, storage=storage)
-        trials = study.get_trials(deepcopy=False)
-        for t in trials:
-            if t.state is TrialState.RUNNING and not _alive(t.user_attrs.get("process")):
-                study.tell(t.number, state=TrialState.FAIL)
-                if "fixed_params" in t.system_attrs:  # an enqueued trial (the baseline): queue it again
-                    study.enqueue_trial(t.system_attrs["fixed_params"],
-                                        user_attrs={k: v for k, v in t.user_attrs.items() if k != "process"})
-        trials = study.get_trials(deepcopy=False)
-        if sum(t.state in (TrialState.COMPLETE, TrialState.RUNNING) for t in trials) >= settings.trials:
-            return None
-        seed = int(np.random.SeedSequence([settings.seed, len(trials)]).generate_state(1)[0])
-        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=STARTUP_TRIALS)
-        trial = optuna.load_study(study_name=settings.study, storage=storage, sampler=sampler).ask()
-        trial.set_user_attr("process", _process_token())
-        return trial
+def _take_trial(settings: TuneSettings, store: Store) -> optuna.Trial | None:
+    """Under the study's lock: fail dead running trials, then ask for a new trial while the
+    study holds fewer than ``trials`` completed or running ones; None once ``trials`` are
+    completed (until then, wait for the running ones: a crashed one is replaced)."""
+    while True:
+        with store.lock():
+            study = optuna.load_study(study_name=settings.study, storage=store.storage)
+            store.fail_dead(study)
+            trials = study.get_trials(deepcopy=False)
+            done = sum(t.state is TrialState.COMPLETE for t in trials)
+            if done >= settings.trials:
+                return None
+            if done + sum(t.state is TrialState.RUNNING for t in trials) < settings.trials:
+                seed = int(np.random.SeedSequence([settings.seed, len(trials)]).generate_state(1)[0])
+                sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=STARTUP_TRIALS)
+                return store.take(optuna.load_study(study_name=settings.study, storage=store.storage,
+                                                    sampler=sampler))
+        time.sleep(WAIT_S)
 
 
 def run_worker(settings: TuneSettings, worker: int = 0) -> None:
-    """Run trials until the study holds ``settings.trials`` of them."""
+    """Run trials until the study holds ``settings.trials`` completed ones."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    storage = _storage(settings)
+    store = open_store(settings.storage, settings.study)
     base = settings.base()
-    while (trial := _take_trial(settings, storage)) is not None:
+    while (trial := _take_trial(settings, store)) is not None:
         start = time.perf_counter()
-        try:
-            values = {p.path: p.suggest(trial) for p in settings.space.params}
-            result = evaluate(settings, apply(base, values), settings.tuning_seeds())
-        except BaseException:
-            trial.study.tell(trial, state=TrialState.FAIL)
-            raise
+        with store.running(trial):
+            try:
+                values = {p.path: p.suggest(trial) for p in settings.space.params}
+                result = evaluate(settings, apply(base, values), settings.tuning_seeds())
+            except BaseException:
+                trial.study.tell(trial, state=TrialState.FAIL)
+                raise
         for name, value in result.items():
             trial.set_user_attr(name, value)
         trial.study.tell(trial, result["cost"])
