@@ -193,7 +193,7 @@ class FollowController:
 
 
 def _sign(value: float) -> int:
-    return (value > 0.0) - (value < 0.0)
+    return 1 if value > 0.0 else -1 if value < 0.0 else 0
 
 
 def _clip(value: float, lo: float, hi: float) -> float:
