@@ -22,7 +22,7 @@ class TopicsConfig:
     """Topic names the node subscribes to and publishes."""
 
     image: str = field(default=topics.IMAGE, metadata=dict(
-        doc="colour image (sensor_msgs/Image, rgb8 or bgr8); with transport compressed, "
+        doc="colour image (sensor_msgs/Image, rgb8, bgr8 or mono8); with transport compressed, "
             "the sensor_msgs/CompressedImage topic is this name + /compressed"))
     transport: Literal["raw", "compressed"] = field(default="raw", metadata=dict(
         doc="raw: sensor_msgs/Image; compressed: sensor_msgs/CompressedImage (jpeg or png)"))
