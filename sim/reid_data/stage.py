@@ -24,6 +24,7 @@ from sim.humans.body import BodyDims
 from sim.humans.config import StartPose
 from sim.humans.figure import mocap_bodies, prefix, world_poses
 from sim.humans.gait import Gait
+from sim.humans.motion import MotionModel
 from sim.reid_data.identities import Identity
 from sim.robot import RobotConfig, add_dingo
 from sim.world import NEAR_CLIP
@@ -81,7 +82,7 @@ class Stage:
         self.model = spec.compile()
         self.model.vis.map.znear = NEAR_CLIP / self.model.stat.extent
         self.data = mujoco.MjData(self.model)
-        people = [Person(self.model, self.data, cfg) for cfg in configs]
+        people = [Person(self.model, self.data, cfg, MotionModel(cfg)) for cfg in configs]  # posed directly
         self._people = people
         self._geom_to_person = np.full(self.model.ngeom, -1, np.int64)
         for i, person in enumerate(people):
