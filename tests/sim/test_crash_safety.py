@@ -154,7 +154,7 @@ def test_leftover_timing_files_alone_count_as_a_previous_run(tmp_path):
 
 SUMMARY_WRITE = re.compile(r"\.write_text\(|\bjson\.dump\(|\byaml\.(safe_)?dump\([^)]*,\s*\w+\)|"
                            r"\bopen\([^)]*[\"'][wa]b?[\"']")
-ALLOWED = {("sim/tune/study.py", 'open(settings.folder / "ask.lock", "a")'),
+ALLOWED = {("sim/tune/storage.py", 'open(self.folder / "ask.lock", "a")'),
            ("mpf/perception/training/trainer.py", 'open(out / LOG, "a", buffering=1)')}
 """Writes that are not summaries: the tuner's lock file, the descriptor training's
 line-buffered per-step log (appended to when a run resumes)."""
