@@ -42,6 +42,11 @@ class MotionState:
         return Pose2D(self.x, self.y, self.yaw)
 
 
+def planar_state(x: float, y: float, yaw: float, vx: float, vy: float) -> MotionState:
+    """The MotionState at (x, y) (m) heading ``yaw`` (rad) moving at (vx, vy) (m/s)."""
+    return MotionState(x, y, yaw, math.hypot(vx, vy), vx, vy)
+
+
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 
@@ -103,8 +108,7 @@ class MotionModel:
     @property
     def state(self) -> MotionState:
         if self._state is None:
-            self._state = MotionState(self._x, self._y, self._yaw, math.hypot(self._vx, self._vy),
-                                      self._vx, self._vy)
+            self._state = planar_state(self._x, self._y, self._yaw, self._vx, self._vy)
         return self._state
 
     @property
