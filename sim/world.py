@@ -67,7 +67,7 @@ class World:
         mujoco.mj_forward(self.model, self.data)
         self.robot = DingoBase(self.model, self.data, scenario.robot)
         robot_radius = float(np.linalg.norm(self.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0)), axis=1).max())
-        self.crowd = Crowd(scenario.people, robot_radius)
+        self.crowd = Crowd(scenario.people, robot_radius, self.layout.obstacles)
         self.people = [Person(self.model, self.data, p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.names = [p.name for p in scenario.people]
         self.target_index = self.names.index(scenario.follow.target)

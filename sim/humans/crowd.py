@@ -1,25 +1,28 @@
-"""Every person's planar motion in a scene: scripted, or steered around the robot and the
-others (``react``).
+"""Every person's planar motion in a scene: scripted, or steered around the robot, the
+others and the arena's obstacles (``react``).
 
 A person with ``react: none`` is her script (``MotionModel``), exactly as before. A person
 with ``react: social_force`` or ``orca`` walks after her script: the script still runs
 (its waypoints, waits, speeds and timing unchanged) and gives where she should be; her
 preferred velocity is the script's velocity plus the gap to that point over CATCH_UP,
 at most CATCH_UP_SPEED faster than the script (or than WALKING while the script
-stands), and the model (sim/humans/social_force.py
-or sim/humans/orca.py) bends it around the robot (a disc of ``robot_radius`` moving at
-its velocity) and the other people (discs of their collision radius). So she keeps to
-her script where she can, and catches up after stepping aside. Everything is
-deterministic floats; nothing is drawn at random.
+stands), and the model (sim/humans/social_force.py or sim/humans/orca.py) bends it
+around the robot (a disc of ``robot_radius`` moving at its velocity), the other people
+(discs of their collision radius) and the walls, pillars and furniture
+(sim/humans/walls.py). So she keeps to her script where she can, and catches up after
+stepping aside. She chooses her velocity every STEP seconds from where everyone is then
+and walks it in a straight line until the next choice, turning toward it at YAW_RATE.
+Everything is deterministic floats; nothing is drawn at random.
 """
 from __future__ import annotations
 
 import math
 
+from sim.humans import orca, social_force
 from sim.humans.build import collision_radius
 from sim.humans.config import PersonConfig
-from sim.humans.motion import MAX_DT, YAW_RATE, MotionModel, MotionState
-from sim.humans import orca, social_force
+from sim.humans.motion import YAW_RATE, MotionModel, MotionState, planar_state
+from sim.humans.walls import NearWalls, obstacle_shapes
 
 CATCH_UP = 0.5
 """Time (s) in which she means to close the gap to her scripted position."""
@@ -29,17 +32,23 @@ CATCH_UP_SPEED = 0.4
 """How much faster (m/s) than her script (or WALKING) she walks at most."""
 MOVING = 0.05
 """Speed (m/s) above which she faces her direction of travel (else her script's heading)."""
+STEP = 0.25
+"""Interval (s) between her choices of velocity (RVO2's examples and CrowdNav's simulated
+crowds step at 0.25 s too); her script still runs in sub-steps of MAX_DT. Choosing at
+every 50 Hz tick made the kinematic state mode 4x slower on crowd_react; at 0.1 s it
+ran at 0.6x the speed of the same scene without react, at 0.25 s at 0.8x."""
 
 
 class SteeredMotion:
     """A reacting person: her ``script`` and her steered planar state (same accessors as
-    MotionModel: ``position``, ``velocity``, ``state``)."""
+    MotionModel: ``position``, ``velocity``, ``state``); ``walls`` the obstacles she sees."""
 
-    def __init__(self, script: MotionModel, react: str, radius: float):
-        self.script, self.react, self.radius = script, react, radius
+    def __init__(self, script: MotionModel, react: str, radius: float, walls: NearWalls):
+        self.script, self.react, self.radius, self.walls = script, react, radius, walls
         s = script.state
         self._x, self._y, self._yaw = s.x, s.y, s.yaw
         self._vx = self._vy = 0.0
+        self._heading, self._turning = self._yaw, 0.0  # she turns toward heading (rad) for turning (s)
         self._state: MotionState | None = None
 
     @property
@@ -53,9 +62,22 @@ class SteeredMotion:
     @property
     def state(self) -> MotionState:
         if self._state is None:
-            self._state = MotionState(self._x, self._y, self._yaw, math.hypot(self._vx, self._vy),
-                                      self._vx, self._vy)
+            self._state = planar_state(self._x, self._y, self._turned(), self._vx, self._vy)
         return self._state
+
+    def _turned(self) -> float:
+        """Her yaw (rad): turned toward the heading at YAW_RATE since her last choice."""
+        turn = (self._heading - self._yaw + math.pi) % (2 * math.pi) - math.pi
+        most = YAW_RATE * self._turning
+        turn = min(max(turn, -most), most)
+        return (self._yaw + turn + math.pi) % (2 * math.pi) - math.pi
+
+    def drift(self, h: float) -> None:
+        """Walk her chosen velocity for ``h`` s."""
+        self._x += self._vx * h
+        self._y += self._vy * h
+        self._turning += h
+        self._state = None
 
     def preferred(self) -> tuple[tuple[float, float], float]:
         """(preferred velocity (m/s), largest speed (m/s)) toward the script's state now."""
@@ -68,62 +90,73 @@ class SteeredMotion:
             px, py = px * limit / speed, py * limit / speed
         return (px, py), limit
 
-    def step(self, h: float, others) -> None:
-        """Move over ``h`` s among ``others`` = [(x, y, vx, vy, radius, share)] (m, m/s, m;
-        share of the avoidance she takes, for ORCA), seen at the start of the step."""
+    def choose(self, others) -> None:
+        """Choose her velocity for the next STEP among ``others`` = [(x, y, vx, vy, radius,
+        share)] (m, m/s, m; share of the avoidance she takes, for ORCA) and her walls."""
+        self._yaw, self._turning = self._turned(), 0.0
         preferred, limit = self.preferred()
+        walls = self.walls.surfaces(self._x, self._y)
         if self.react == "orca":
             vx, vy = orca.new_velocity(self._x, self._y, self._vx, self._vy, self.radius, preferred, limit,
-                                       others, h)
+                                       others, walls, STEP)
         else:
             ax, ay = social_force.acceleration(self._x, self._y, self._vx, self._vy, self.radius, preferred,
-                                               others)
-            vx, vy = self._vx + ax * h, self._vy + ay * h
+                                               others, walls)
+            vx, vy = self._vx + ax * STEP, self._vy + ay * STEP
             speed = math.hypot(vx, vy)
             if speed > limit:
                 vx, vy = vx * limit / speed, vy * limit / speed
         self._vx, self._vy = vx, vy
-        self._x += vx * h
-        self._y += vy * h
-        moving = math.hypot(vx, vy) > MOVING
-        heading = math.atan2(vy, vx) if moving else self.script.state.yaw
-        turn = (heading - self._yaw + math.pi) % (2 * math.pi) - math.pi
-        turn = min(max(turn, -YAW_RATE * h), YAW_RATE * h)
-        self._yaw = (self._yaw + turn + math.pi) % (2 * math.pi) - math.pi
+        self._heading = math.atan2(vy, vx) if math.hypot(vx, vy) > MOVING else self.script.state.yaw
         self._state = None
 
 
 class Crowd:
     """The motions of ``people`` (resolved PersonConfigs), in their order, around a robot
-    seen as a disc of ``robot_radius`` (m)."""
+    seen as a disc of ``robot_radius`` (m), in an arena of ``obstacles``
+    (ArenaLayout.obstacles)."""
 
-    def __init__(self, people: tuple[PersonConfig, ...], robot_radius: float):
+    def __init__(self, people: tuple[PersonConfig, ...], robot_radius: float, obstacles=()):
         self.robot_radius = float(robot_radius)
         self.scripts = [MotionModel(p) for p in people]
         self.radii = [collision_radius(p.body, float(p.shoulder_width)) for p in people]
-        self.motions = [script if p.react == "none" else SteeredMotion(script, p.react, r)
+        shapes = obstacle_shapes(obstacles)
+        reach = {"social_force": social_force.WALL_RANGE, "orca": orca.RANGE}
+        self.motions = [script if p.react == "none"
+                        else SteeredMotion(script, p.react, r, NearWalls(shapes, reach[p.react]))
                         for p, script, r in zip(people, self.scripts, self.radii)]
         self._steered = [m for m in self.motions if isinstance(m, SteeredMotion)]
-        self._t = 0.0
+        self._scripted = [m for m in self.motions if not isinstance(m, SteeredMotion)]
+        self._shares = [0.5 if isinstance(m, SteeredMotion) else 1.0 for m in self.motions]
+        self._t, self._choices = 0.0, 0  # time (s) of everyone's state; choices made
 
     def advance(self, t: float, rx: float, ry: float, rvx: float, rvy: float) -> None:
         """Move everyone to time ``t`` (s, non-decreasing) with the robot at (rx, ry) (m,
-        world) moving at (rvx, rvy) (m/s)."""
-        if not self._steered:
-            for script in self.scripts:
-                script.integrate(t, rx, ry)
-            return
-        now = self._t
-        n = math.ceil((t - now) / MAX_DT - 1e-9)
-        for k in range(n):
-            h = min(MAX_DT, t - now)
-            seen = [(*m.position, *m.velocity, r, 0.5 if isinstance(m, SteeredMotion) else 1.0)
-                    for m, r in zip(self.motions, self.radii)]
-            robot = (rx, ry, rvx, rvy, self.robot_radius, 1.0)
-            now = t if k == n - 1 else now + h
-            for script in self.scripts:
-                script.integrate(now, rx, ry)
-            for i, motion in enumerate(self.motions):
-                if isinstance(motion, SteeredMotion):
-                    motion.step(h, [robot] + seen[:i] + seen[i + 1:])
-        self._t = max(self._t, t)
+        world) moving at (rvx, rvy) (m/s); reacting people choose their velocities at each
+        multiple of STEP passed."""
+        while self._steered and self._choices * STEP <= t + 1e-9:
+            when = min(self._choices * STEP, t)
+            self._move(when, rx, ry)
+            for motion in self._steered:
+                motion.script.integrate(when, rx, ry)
+            self._choose(rx, ry, rvx, rvy)
+            self._choices += 1
+        self._move(t, rx, ry)
+
+    def _move(self, t: float, rx: float, ry: float) -> None:
+        """Scripted people to ``t`` (s), reacting people along their chosen velocities."""
+        for script in self._scripted:
+            script.integrate(t, rx, ry)
+        h = t - self._t
+        if h > 0.0:
+            for motion in self._steered:
+                motion.drift(h)
+            self._t = t
+
+    def _choose(self, rx: float, ry: float, rvx: float, rvy: float) -> None:
+        """Every reacting person chooses, seeing the robot and the other people."""
+        seen = [(*m.position, *m.velocity, r, share) for m, r, share in zip(self.motions, self.radii, self._shares)]
+        robot = (rx, ry, rvx, rvy, self.robot_radius, 1.0)
+        for i, motion in enumerate(self.motions):
+            if motion.__class__ is SteeredMotion:
+                motion.choose([robot] + seen[:i] + seen[i + 1:])

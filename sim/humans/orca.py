@@ -9,8 +9,14 @@ person who reacts (she takes the other half) and 1 for the robot or a scripted p
 (they do not). A's new velocity is the one closest to her preferred velocity in the
 intersection of the half-planes and the disc |v| <= max speed (an incremental 2-D linear
 program, section 5.2); when that is empty, the velocity that least violates the
-half-planes, by the same program over the penetration depth (section 5.3). Scalar floats
-only, like the rest of the people's motion.
+half-planes, by the same program over the penetration depth (section 5.3).
+Walls, pillars and furniture (a simpler rule than the paper's polygon obstacles): each
+obstacle within RANGE is seen at its surface point nearest to her (sim/humans/walls.py),
+normal n, her centre d from it; her velocity toward it may close the gap to her disc
+within TIME_HORIZON at most, v . n >= -(d - radius) / TIME_HORIZON (or, already
+overlapping, must open it within one step); she takes all of it, and the least-violating
+program never relaxes these lines (RVO2's obstacle lines), so she slides along a wall.
+Scalar floats only, like the rest of the people's motion.
 """
 from __future__ import annotations
 
@@ -113,15 +119,26 @@ def _solve(lines, radius: float, opt: tuple[float, float], direction: bool = Fal
     return result, len(lines)
 
 
-def _least_violating(lines, begin: int, radius: float, result):
-    """Section 5.3: the velocity minimising the largest penetration into lines[begin:]."""
+def wall_line(nx: float, ny: float, distance: float, radius: float, dt: float) -> tuple[float, float, float, float]:
+    """The half-plane v . n >= -(distance - radius) / TIME_HORIZON (overlapping:
+    >= (radius - distance) / dt) as a line (point x, y, unit direction x, y), the
+    permitted side on the left: ``n`` the obstacle's outward unit normal, ``distance``
+    (m) her centre's from its surface, ``radius`` (m) hers, ``dt`` (s) the step."""
+    gap = distance - radius
+    speed = -gap / TIME_HORIZON if gap > 0.0 else -gap / dt
+    return speed * nx, speed * ny, ny, -nx
+
+
+def _least_violating(lines, fixed: int, begin: int, radius: float, result):
+    """Section 5.3: the velocity minimising the largest penetration into lines[begin:],
+    keeping lines[:fixed] (the obstacles') satisfied as they are."""
     distance = 0.0
     for i in range(begin, len(lines)):
         px, py, dx, dy = lines[i]
         if _det(dx, dy, px - result[0], py - result[1]) <= distance:
             continue
-        projected = []
-        for jx, jy, jdx, jdy in lines[:i]:
+        projected = list(lines[:fixed])
+        for jx, jy, jdx, jdy in lines[fixed:i]:
             determinant = _det(dx, dy, jdx, jdy)
             if abs(determinant) <= EPS:
                 if dx * jdx + dy * jdy > 0.0:  # same direction: no constraint
@@ -141,15 +158,18 @@ def _least_violating(lines, begin: int, radius: float, result):
 
 
 def new_velocity(x: float, y: float, vx: float, vy: float, radius: float, preferred: tuple[float, float],
-                 max_speed: float, others, dt: float) -> tuple[float, float]:
+                 max_speed: float, others, walls, dt: float) -> tuple[float, float]:
     """Her ORCA velocity (m/s) at (x, y) (m) with velocity (vx, vy) (m/s) and ``radius``
     (m): closest to ``preferred`` (m/s) within ``max_speed`` (m/s), avoiding ``others`` =
-    [(x, y, vx, vy, radius, share)] (m, m/s, m, her share of the avoidance) over
-    TIME_HORIZON; ``dt`` (s) the step."""
-    lines = [half_plane(ox - x, oy - y, vx - ovx, vy - ovy, vx, vy, radius + oradius, share, dt)
-             for ox, oy, ovx, ovy, oradius, share in others
-             if (ox - x) ** 2 + (oy - y) ** 2 <= RANGE * RANGE]
+    [(x, y, vx, vy, radius, share)] (m, m/s, m, her share of the avoidance) and ``walls``
+    = [(outward normal x, y, signed distance of her centre (m))] over TIME_HORIZON;
+    ``dt`` (s) the step."""
+    lines = [wall_line(nx, ny, distance, radius, dt) for nx, ny, distance in walls]
+    fixed = len(lines)
+    lines += [half_plane(ox - x, oy - y, vx - ovx, vy - ovy, vx, vy, radius + oradius, share, dt)
+              for ox, oy, ovx, ovy, oradius, share in others
+              if (ox - x) ** 2 + (oy - y) ** 2 <= RANGE * RANGE]
     result, failed = _solve(lines, max_speed, preferred)
     if failed < len(lines):
-        result = _least_violating(lines, failed, max_speed, result)
+        result = _least_violating(lines, fixed, failed, max_speed, result)
     return result

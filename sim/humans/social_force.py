@@ -9,7 +9,10 @@ DT_STEP later (the other's own motion shapes the field), less the two body radii
 paper's pedestrians are points; here they are discs); bodies beyond RANGE are left
 out. Forces from behind her (outside
 a 2 PHI field of view around her walking direction) are weighted by C_BEHIND.
-Scalar floats only: it runs per person at every control tick of the kinematic world.
+Walls, pillars and furniture push her away from their nearest surface point with the
+paper's border potential U(d) = U0 exp(-d / R_WALL), d the gap between that point and
+her disc (sim/humans/walls.py); obstacles farther than WALL_RANGE are left out.
+Scalar floats only: it runs per reacting person at every steering step (sim/humans/crowd.py).
 """
 from __future__ import annotations
 
@@ -30,6 +33,13 @@ C_BEHIND = 0.5
 RANGE = 3.0
 """Bodies farther than this (m, centre to centre) are ignored (their force is below
 V0 / SIGMA * exp(-(RANGE - 1 m) / SIGMA) ~ 9e-3 m/s^2)."""
+U0 = 10.0
+"""Strength of the border potential (m^2/s^2) (the paper's U0_alpha_B)."""
+R_WALL = 0.2
+"""Range of the border potential (m) (the paper's R)."""
+WALL_RANGE = 2.0
+"""Obstacle surfaces farther than this (m) from her centre are ignored (their force is below
+U0 / R_WALL * exp(-(WALL_RANGE - 0.25 m) / R_WALL) ~ 8e-3 m/s^2)."""
 
 
 def repulsion(rx: float, ry: float, ovx: float, ovy: float, radii: float) -> tuple[float, float]:
@@ -51,11 +61,17 @@ def repulsion(rx: float, ry: float, ovx: float, ovy: float, radii: float) -> tup
 
 
 def acceleration(x: float, y: float, vx: float, vy: float, radius: float, preferred: tuple[float, float],
-                 others) -> tuple[float, float]:
+                 others, walls) -> tuple[float, float]:
     """Her acceleration (m/s^2) at (x, y) (m) with velocity (vx, vy) (m/s): relaxation to
-    ``preferred`` (m/s) plus the repulsion of ``others`` = [(x, y, vx, vy, radius, share)]
-    (m, m/s, m; share, ORCA's, unused here), each weighted by the field of view."""
+    ``preferred`` (m/s), the repulsion of ``others`` = [(x, y, vx, vy, radius, share)]
+    (m, m/s, m; share, ORCA's, unused here), each weighted by the field of view, and the
+    push of ``walls`` = [(outward normal x, y, signed distance of her centre (m))] within
+    WALL_RANGE."""
     ax, ay = (preferred[0] - vx) / TAU, (preferred[1] - vy) / TAU
+    for nx, ny, distance in walls:
+        push = U0 / R_WALL * math.exp(-(distance - radius) / R_WALL)
+        ax += push * nx
+        ay += push * ny
     speed = math.hypot(vx, vy)
     ex, ey = (vx / speed, vy / speed) if speed > 1e-6 else (0.0, 0.0)
     cos_phi = math.cos(PHI)

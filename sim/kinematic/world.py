@@ -100,7 +100,7 @@ class KinematicWorld:
         robot_cfg = scenario.robot
         self.robot = KinematicBase(robot_cfg, robot_geometry(float(robot_cfg.camera_height),
                                                              float(robot_cfg.camera_pitch)))
-        self.crowd = Crowd(scenario.people, self.robot.geometry.bound)
+        self.crowd = Crowd(scenario.people, self.robot.geometry.bound, self.layout.obstacles)
         self.people = [KinematicPerson(p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.target_index = [p.name for p in scenario.people].index(scenario.follow.target)
         self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(robot_cfg))

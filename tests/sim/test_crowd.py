@@ -83,3 +83,30 @@ def test_bad_react_value_is_a_one_line_error(tmp_path):
         load_scenario(str(path))
     message = str(err.value)
     assert "\n" not in message and str(path) in message and "people[0].react" in message and "'dodge'" in message
+
+
+def corridor_pass(react: str) -> dict:
+    """A 2.0 m corridor (walls at y = +-1.0, no pillars) with the robot standing in the
+    middle; walker's script passes it 0.5 m to its left, 0.32 m from the wall with her
+    radius, and the robot pushes her toward it (blind to walls, social force put her 0.15
+    m into the wall here)."""
+    walker = scenes.person("walker", 4.0, 0.5, math.pi, react=react, path=[{"to": [-1.5, 0.5], "speed": 1.0}])
+    target = scenes.person("target", 8.0, 0.0)
+    arena = {"type": "corridor", "corridor": {"width": 2.0, "pillars": []}}
+    return scenes.scenario([walker, target], target="target", duration=8.0, arena=arena)
+
+
+@pytest.mark.parametrize("react", REACTIONS)
+def test_a_person_passing_the_robot_keeps_off_the_corridor_wall(tmp_path, react):
+    world = build(tmp_path, corridor_pass(react), KinematicWorld)
+    radius = world.people[0].column.radius
+    gap, touched = math.inf, set()
+    while world.time < 8.0 - 1e-9:
+        world.update_people()
+        world.robot.control_step(world.time)
+        world.step(10)
+        touched |= world.touching()[0]
+        gap = min(gap, min(o.distance(world.people_xy()[0]) for o in world.layout.obstacles))
+    assert touched == set() and gap >= radius
+    if react == "orca":  # social force holds her in front of the robot, between its push and the wall's
+        assert math.dist(world.people_xy()[0], (-1.5, 0.5)) < 0.05  # past the robot and back on her script
