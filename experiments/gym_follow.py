@@ -67,6 +67,26 @@ def recorded_follow(scenario: str, steps: int) -> list[np.ndarray]:
     return actions
 
 
+def timed_steps(env, actions: list[np.ndarray], seconds: float) -> tuple[int, float, float, float, float]:
+    """Step ``env`` replaying ``actions`` for ``seconds`` sim seconds (a new episode after a
+    collision): (steps, sim s, wall s, CPU s, wall s of the first reset)."""
+    start = time.perf_counter()
+    env.reset(seed=0)
+    reset = time.perf_counter() - start
+    steps, sim_seconds, t0 = 0, 0.0, 0.0
+    wall, cpu = time.perf_counter(), time.process_time()
+    while sim_seconds < seconds:
+        *_, terminated, truncated, info = env.step(actions[steps % len(actions)])
+        steps += 1
+        if terminated or truncated:  # a collision or the episode's end: go on from a new episode
+            sim_seconds += info["time"] - t0
+            _, info = env.reset(seed=steps)
+            t0 = info["time"]
+        elif info["time"] - t0 + sim_seconds >= seconds:
+            sim_seconds += info["time"] - t0
+    return steps, sim_seconds, time.perf_counter() - wall, time.process_time() - cpu, reset
+
+
 def bench(scenario: str) -> None:
     """Env steps per second (wall and CPU time) of each (obs_mode, physics), one core."""
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -76,21 +96,7 @@ def bench(scenario: str) -> None:
         env = gym.make(sim.gym.ENV_ID, scenario=scenario, obs_mode=mode, physics=physics,
                        duration=seconds + 0.5, lost_limit=math.inf)
         env = env if wrapped else env.unwrapped
-        start = time.perf_counter()
-        env.reset(seed=0)
-        reset = time.perf_counter() - start
-        steps, sim_seconds, t0 = 0, 0.0, 0.0
-        wall, cpu = time.perf_counter(), time.process_time()
-        while sim_seconds < seconds:
-            *_, terminated, truncated, info = env.step(actions[steps % len(actions)])
-            steps += 1
-            if terminated or truncated:  # a collision: go on from a new episode
-                sim_seconds += info["time"] - t0
-                _, info = env.reset(seed=steps)
-                t0 = info["time"]
-            elif info["time"] - t0 + sim_seconds >= seconds:
-                sim_seconds += info["time"] - t0
-        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        steps, sim_seconds, wall, cpu, reset = timed_steps(env, actions, seconds)
         env.close()
         print(f"  {mode:<8} {physics:<9} {'' if wrapped else 'unwrapped':<9} {steps / wall:8.0f} steps/s "
               f"{sim_seconds / wall:7.1f}x real time (wall)  {steps / cpu:8.0f} steps/s {sim_seconds / cpu:7.1f}x (CPU)"
