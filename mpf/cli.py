@@ -90,6 +90,23 @@ COMMAND_MODULES = ("record", "evaluate", "replay", "robot", "sim-ros", "train-de
 standard library and mpf.configio, so building the parser stays cheap."""
 
 
+ROS_NODE_COMMANDS = ("robot", "sim-ros")
+"""Commands roslaunch starts as nodes: it appends ``__name:=``, ``__log:=`` and remappings."""
+
+
+def without_ros_arguments(argv: list[str]) -> list[str]:
+    """``argv`` without roslaunch's ``NAME:=VALUE`` arguments (``rospy.myargv``) when it
+    runs a ROS node command; rospy reads them from sys.argv itself."""
+    if not argv or argv[0] not in ROS_NODE_COMMANDS or not any(":=" in a for a in argv):
+        return argv
+    try:
+        from rospy import myargv
+    except ImportError:
+        raise ConfigError(f"mpf {argv[0]}", "", "ROS arguments (NAME:=VALUE) given but rospy is not importable; "
+                          "install python3-rospy") from None
+    return myargv(argv)
+
+
 def _command_module(name: str):
     return importlib.import_module(f"mpf.commands.{name.replace('-', '_')}")
 
@@ -108,6 +125,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        argv = without_ros_arguments(argv)
+    except ConfigError as exc:
+        print(f"mpf: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     args = build_parser().parse_args(argv)
     try:
         if args.command == "run":

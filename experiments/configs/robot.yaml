@@ -1,17 +1,18 @@
 # mpf robot --config experiments/configs/robot.yaml
 # The robot node on a Dingo with a RealSense D435i (realsense2_camera at 640x360 15 Hz).
 # Every field is optional; these are the defaults unless noted. Field table: README.
+# Topic names without a leading / resolve in the node's namespace (/cmd_vel at the root).
 topics:
-  image: /camera/color/image_raw
+  image: camera/color/image_raw
   transport: raw                 # raw (sensor_msgs/Image) or compressed (<image>/compressed)
-  camera_info: /camera/color/camera_info
-  odometry: /odometry/filtered
-  cmd_vel: /cmd_vel
-  e_stop: /e_stop
-  pause: /mpf/pause
-  target: /mpf/target
-  reid_state: /mpf/reid_state
-  debug_image: /mpf/debug_image
+  camera_info: camera/color/camera_info
+  odometry: odometry/filtered
+  cmd_vel: cmd_vel
+  e_stop: e_stop
+  pause: mpf/pause
+  target: mpf/target
+  reid_state: mpf/reid_state
+  debug_image: mpf/debug_image
 frames:
   odom: odom
   optical: camera_color_optical_frame

@@ -115,14 +115,16 @@ def _zero_between(commands, start: float, end: float) -> bool:
     return len(window) >= (end - start) / (2 * TICK) and all(_zero(c) for c in window)
 
 
-def check_following(run):
+def check_following(run, min_seconds: float = 20.0, min_points: int = 100, min_path: float = 4.0):
+    """The robot node found the target and drove after her; the defaults are this run's
+    (25.5 s), the roslaunch test passes those of its shorter run."""
     m = run["metrics"]
-    assert m["sim_seconds"] >= 20.0
+    assert m["sim_seconds"] >= min_seconds
     assert m["target_correct_ratio"] >= 0.95, m
-    assert m["target_points"] >= 100, m  # not a handful of lucky points (~370 frames are published)
+    assert m["target_points"] >= min_points, m  # not a handful of lucky points (~15 frames/s are published)
     assert m["collisions"] == 0
-    assert m["path_length_m"] > 4.0  # it drove after her down the corridor
-    assert run["stats"]["frames"] >= 100, run["stats"]
+    assert m["path_length_m"] > min_path  # it drove after her down the corridor
+    assert run["stats"]["frames"] >= min_points, run["stats"]
 
 
 def check_e_stop_zeroes_the_command_within_one_timer_period(run):

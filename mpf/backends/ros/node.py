@@ -132,7 +132,8 @@ class RobotNode:
             now = self._now()
             command, reason = self.follow.tick(now)
             if reason != self._reason:
-                self.rospy.loginfo(f"{NODE_NAME}: {'stopped: ' + reason if reason else 'moving'} at {now:.3f}")
+                what = "stopped: " + reason if reason else "moving"
+                self.rospy.loginfo(f"{self.rospy.get_name()}: {what} at {now:.3f}")
                 self._reason = reason
             msg = self._Twist()
             msg.linear.x, msg.angular.z = command.v, command.w
@@ -208,19 +209,38 @@ class RobotNode:
                 "rejected": dict(self.inputs.rejections.counts), "camera_mount": vars(self.mount)}
 
 
-def run_node(cfg: RobotNodeConfig, pipeline_cfg: PipelineConfig, stats_path: str | None = None) -> int:
-    """Init the node, follow until SIGINT/SIGTERM, publish zero, write ``stats_path`` (JSON)."""
+def start_node() -> threading.Event:
+    """``rospy.init_node`` with roslaunch's arguments from sys.argv (``__name:=``,
+    ``__ns:=``, remappings); returns the event SIGINT/SIGTERM set."""
     import rospy
 
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
     rospy.init_node(NODE_NAME, disable_signals=True)
+    return stop
+
+
+def config_param() -> tuple[object, str]:
+    """The node's ``~config`` parameter (None when unset) and its resolved name."""
+    import rospy
+
+    return rospy.get_param("~config", None), rospy.resolve_name("~config")
+
+
+def run_node(cfg: RobotNodeConfig, pipeline_cfg: PipelineConfig, stop: threading.Event,
+             stats_path: str | None = None) -> int:
+    """Follow (the node started by ``start_node``) until ``stop``, publish zero, write
+    ``stats_path`` (JSON)."""
+    import rospy
+
     node = RobotNode(cfg, pipeline_cfg)
-    rospy.loginfo(f"{NODE_NAME}: following (detections: {cfg.detections_topic or 'own detector'})")
+    name = rospy.get_name()
+    rospy.loginfo(f"{name}: following (detections: {cfg.detections_topic or 'own detector'}; "
+                  f"cmd_vel: {rospy.resolve_name(cfg.topics.cmd_vel)})")
     node.spin(stop)
     summary = node.summary()
-    rospy.loginfo(f"{NODE_NAME}: stopped; {summary}")
+    rospy.loginfo(f"{name}: stopped; {summary}")
     if stats_path is not None:
         write_json_atomic(Path(stats_path), summary)
     return 0
