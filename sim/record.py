@@ -20,10 +20,12 @@ from mpf.backends.bag import messages as M
 from mpf.camera import OPTICAL_FROM_LINK
 from mpf.backends.ros.config import RobotNodeConfig
 from mpf.configio import ConfigError
-from mpf.types import Detection
-from sim.backend import Capture, SimRobot
+from mpf.types import Command, Detection
+from sim.backend import Capture
 from sim.detector import OracleDetector
-from sim.episode import closed_loop, prepare_world, sim_follow_loop, sim_progress
+from sim.episode import prepare_world, sim_follow_loop
+from sim.observers import Progress
+from sim.runner import Episode, Observer
 from sim.world import World
 
 LATCHED = (T.GT_TARGET, T.GT_PEOPLE_NAMES, "/tf_static")
@@ -74,6 +76,23 @@ def frame_messages(bag: BagWriter, world: World, capture: Capture, detections: l
     bag.write(T.GT_BOXES, M.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME), t)
 
 
+class BagRecorder(Observer):
+    """Writes the episode to ``bag``: odometry per control step, and per delivered
+    capture its frame messages with the detections of ``detector`` (JPEG ``quality``)."""
+
+    def __init__(self, bag: BagWriter, world: World, detector: OracleDetector, quality: int):
+        self.bag, self.world, self.detector, self.quality = bag, world, detector, quality
+        self.frames = 0
+
+    def on_step(self, world: World, command: Command) -> None:
+        odometry_messages(self.bag, world)
+
+    def on_capture(self, capture: Capture) -> None:
+        if capture.delivered:
+            frame_messages(self.bag, self.world, capture, self.detector.detect(capture.truth), self.quality)
+            self.frames += 1
+
+
 def record_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
                    jpeg_quality: int = 90, overwrite: bool = False, progress: bool = True,
                    robot_config: RobotNodeConfig = RobotNodeConfig()) -> dict:
@@ -85,25 +104,15 @@ def record_episode(scenario_name: str, out: Path, seconds: float | None = None, 
     writer = BagWriter(out, overwrite, latched=LATCHED)
     scenario, _, duration, world = prepare_world(scenario_name, seconds, seed)
     detector = OracleDetector(scenario.detector, np.random.default_rng([seed, 0xDE7]))
-    frames = 0
     start = time.perf_counter()
-    bar = sim_progress(duration, progress)
     with writer as bag:
         static_messages(bag, world)
-        robot = SimRobot(world, seed, duration, lambda w: odometry_messages(bag, w), robot_config.rate)
         loop, no_detections = sim_follow_loop(world, seed, None, robot_config)
-        try:
-            for captures, *_ in closed_loop(robot, loop, no_detections, scenario.follow.start_after):
-                for capture in captures:
-                    if capture.delivered:
-                        frame_messages(bag, world, capture, detector.detect(capture.truth), jpeg_quality)
-                        frames += 1
-                bar.update(round(robot.now(), 2) - bar.n)
-        finally:
-            bar.close()
-            robot.close()
+        episode = Episode(world, seed, duration, robot_config.rate, loop, no_detections, scenario.follow.start_after)
+        recorder = BagRecorder(bag, world, detector, jpeg_quality)
+        episode.run([recorder, Progress(world, duration, progress)])
     wall = time.perf_counter() - start
-    return {"bag": str(out), "scenario": scenario_name, "seed": seed, "frames": frames,
+    return {"bag": str(out), "scenario": scenario_name, "seed": seed, "frames": recorder.frames,
             "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
             "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
             "bytes": out.stat().st_size}

@@ -3,7 +3,7 @@
 One step is one camera frame: the action (a base command) is sent when a frame is
 observed and holds until the next one. ``image`` and ``pipeline`` modes run SimRobot
 (rendering, effects, latency: a step ends when the next frame is delivered) through the
-robot node's follow loop (``mpf.follow_loop.FollowLoop`` via ``sim.episode.closed_loop``:
+robot node's follow loop (``mpf.follow_loop.FollowLoop`` via ``sim.runner.closed_loop``:
 the action is the follower's command, gated by the robot's SafetyGuard at the node's
 tick rate; in ``pipeline`` mode the pipeline runs on each frame for the observation);
 ``state`` mode steps a world without any rendering (FrameClock: a step ends at the
@@ -30,7 +30,8 @@ from mpf.types import Command, Detection, Frame, Odometry
 from mpf.variants import variant_config
 from sim.backend import SimRobot
 from sim.camera import Renderer
-from sim.episode import closed_loop, no_detections, sim_follow_loop
+from sim.episode import sim_follow_loop
+from sim.runner import closed_loop, no_detections
 from sim.gym.clock import FrameClock
 from sim.gym.observations import (OBS_MODES, StateNoise, image_observation, observation_space,
                                   pipeline_observation, state_observation)

@@ -32,22 +32,23 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, PointCloud2
 from std_msgs.msg import Bool, String
 from tf2_msgs.msg import TFMessage
-from tqdm import tqdm
 
 from mpf.backends import topics as T
 from mpf.backends.bag.messages import matrix_quaternion, yaw_quaternion
 from mpf.backends.ros.convert import stamp_seconds
 from mpf.camera import OPTICAL_FROM_LINK
 from mpf.logio import CsvLog, write_json_atomic
+from mpf.pipeline import PipelineOutput
 from mpf.types import Command
-from sim.backend import SimRobot
+from sim.backend import Capture, Delivery, SimRobot
 from sim.detector import OracleDetector
-from sim.episode import (EpisodeSummary, _score_capture, groundtruth_columns, groundtruth_row, prepare_output,
-                         prepare_world, wall_timing)
+from sim.episode import EpisodeSummary, prepare_output, prepare_world, wall_timing
 from sim.metrics import FollowMetrics
+from sim.observers import FollowScoring, GroundTruthLog, Progress
 from sim.record import gt_box_rows
 from sim.ros_bridge import messages as M
 from sim.ros_bridge.scoring import TargetScoring
+from sim.runner import Episode, Observer
 from sim.world import World
 
 NODE_NAME = "mpf_sim"
@@ -58,14 +59,21 @@ FINAL_WAIT = 0.2
 """Wall seconds to collect commands and points still in flight after the last frame."""
 
 
-class SimRosBridge:
-    """Publishers, subscribers and the pacing of one simulated episode."""
+class SimRosBridge(Observer):
+    """Publishers, subscribers and the pacing of one simulated episode on ``robot``: the
+    robot node's commands reach the base at each control step; frames are published
+    with the detections of ``detector``."""
 
-    def __init__(self, world: World, rate: float | None, compressed: bool, start_after: float):
-        self.world, self.rate, self.compressed, self.start_after = world, rate, compressed, start_after
-        self.robot: SimRobot | None = None
+    def __init__(self, world: World, robot: SimRobot, detector: OracleDetector, rate: float | None,
+                 compressed: bool, start_after: float):
+        self.world, self.robot, self.detector = world, robot, detector
+        self.rate, self.compressed, self.start_after = rate, compressed, start_after
         self.sim_now = 0.0
         self.camera_enabled = True
+        self.published = 0
+        self.camera_events: list[dict] = []
+        self._camera_on = True
+        self._last_image_t: float | None = None
         self._lock = threading.Lock()
         self._command: Command | None = None
         self.commands: deque[tuple[float, float, float]] = deque()
@@ -138,14 +146,14 @@ class SimRosBridge:
         self.sim_now = t
         self.clock.publish(M.clock(t))
 
-    def on_tick(self, world: World) -> None:
+    def on_step(self, world: World, command: Command) -> None:
         """Each control step: pace, clock, apply the newest command, odometry and TF."""
         t = world.time
         self.advance_clock(t)
         with self._lock:
-            command, self._command = self._command, None
-        if command is not None:
-            self.robot.send(command)
+            received, self._command = self._command, None
+        if received is not None:
+            self.robot.send(received)
         odom = world.robot.odometry()
         self.odometry.publish(M.odometry(odom.stamp, T.ODOM_FRAME, T.BASE_FRAME, odom.pose, odom.v, odom.w))
         self.tf.publish(M.tf_message(odom.stamp, [(T.ODOM_FRAME, T.BASE_FRAME,
@@ -155,20 +163,35 @@ class SimRosBridge:
             self._paused = False
             self.pause.publish(Bool(False))
 
-    def publish_frame(self, frame, detections) -> None:
+    def on_capture(self, capture: Capture) -> None:
+        """Ground truth of every capture."""
+        t = capture.stamp
+        self.people.publish(M.pose_array(t, T.WORLD_FRAME, [p.pose for p in capture.people]))
+        self.truth_robot.publish(M.odometry(t, T.WORLD_FRAME, T.BASE_FRAME, capture.robot_pose,
+                                            capture.robot_v, capture.robot_w))
+        self.boxes.publish(M.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME))
+
+    def on_frame(self, delivery: Delivery, command: Command, output: PipelineOutput | None) -> None:
+        """At its arrival: the clock, then the frame and its detections (unless the
+        camera is switched off; each switch is logged in ``camera_events``)."""
+        frame = delivery.frame
+        t_now = self.world.time
+        self.advance_clock(t_now)
+        detections = self.detector.detect(delivery.capture.truth)
+        if self.camera_enabled != self._camera_on:
+            self._camera_on = self.camera_enabled
+            self.camera_events.append({"t": round(t_now, 4), "enabled": self._camera_on,
+                                       "last_image_t": self._last_image_t})
+        if not self._camera_on:
+            return
         t, optical = frame.stamp, T.OPTICAL_FRAME
         self.image.publish(M.image(frame.image, t, optical))
         if self.compressed_image is not None:
             self.compressed_image.publish(M.compressed_image(frame.image, t, optical))
         self.info.publish(M.camera_info(frame.camera.intrinsics, t, optical))
         self.detections.publish(M.rows_cloud(T.detections_to_rows(detections), T.DETECTION_FIELDS, t, optical))
-
-    def publish_truth(self, capture) -> None:
-        t = capture.stamp
-        self.people.publish(M.pose_array(t, T.WORLD_FRAME, [p.pose for p in capture.people]))
-        self.truth_robot.publish(M.odometry(t, T.WORLD_FRAME, T.BASE_FRAME, capture.robot_pose,
-                                            capture.robot_v, capture.robot_w))
-        self.boxes.publish(M.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME))
+        self.published += 1
+        self._last_image_t = round(t_now, 4)
 
     def drain(self) -> tuple[list, list]:
         """Commands and target points received since the last call."""
@@ -181,6 +204,39 @@ class SimRosBridge:
     def close(self) -> None:
         for sub in self._subs:
             sub.unregister()
+
+
+class FollowerScoring(Observer):
+    """What the ROS follower sent back through ``bridge``, after each frame and once
+    more ``FINAL_WAIT`` s after the end: its commands (to ``commands_log``) and its
+    target points, scored by ``scoring`` against every capture."""
+
+    def __init__(self, bridge: SimRosBridge, scoring: TargetScoring, commands_log: CsvLog | None):
+        self.bridge, self.scoring, self.log = bridge, scoring, commands_log
+        self.received = 0
+
+    def on_capture(self, capture: Capture) -> None:
+        self.scoring.on_capture(capture)
+
+    def on_frame(self, delivery: Delivery, command: Command, output: PipelineOutput | None) -> None:
+        self.absorb()
+
+    def on_end(self) -> None:
+        time.sleep(FINAL_WAIT)  # commands and points still in flight (e.g. the follower's last zero)
+        self.absorb()
+
+    def absorb(self) -> None:
+        commands, targets = self.bridge.drain()
+        self.received += len(commands)
+        for t, v, w in commands:
+            if self.log is not None:
+                self.log.write({"t": t, "v": v, "w": w})
+        for t, xy in targets:
+            self.scoring.on_target(t, xy)
+
+    def close(self) -> None:
+        if self.log is not None:
+            self.log.close()
 
 
 def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = None, seed: int = 0,
@@ -198,80 +254,31 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
         signal.signal(sig, lambda *_: stop.set())
     rospy.init_node(NODE_NAME, disable_signals=True)
     rospy.set_param("/use_sim_time", True)
-    bridge = SimRosBridge(world, rate, compressed, scenario.follow.start_after)
-    metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
-
-    def on_tick(w: World) -> None:
-        metrics.on_tick(w, robot.last_sent)
-        bridge.on_tick(w)
-
-    robot = SimRobot(world, seed, duration, on_tick)
-    bridge.robot = robot
+    episode = Episode(world, seed, duration)
     detector = OracleDetector(scenario.detector, np.random.default_rng([seed, 0xDE7]))
-    scoring = TargetScoring(world.target_index)
+    bridge = SimRosBridge(world, episode.robot, detector, rate, compressed, scenario.follow.start_after)
+    metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
+    follower = FollowerScoring(bridge, TargetScoring(world.target_index),
+                               CsvLog(out / "commands.csv", COMMAND_COLUMNS) if out else None)
     print(f"{NODE_NAME}: ready ({scenario_name}, seed {seed}, "
           f"{'fast' if rate is None else f'{rate}x real time'})", flush=True)
     if wait_for_robot > 0 and not bridge.wait_for_robot(wait_for_robot):
         rospy.logwarn(f"{NODE_NAME}: no robot node after {wait_for_robot} s; starting anyway")
-    gt_log = CsvLog(out / "groundtruth.csv", groundtruth_columns(world.names)) if out else None
-    cmd_log = CsvLog(out / "commands.csv", COMMAND_COLUMNS) if out else None
-    published, camera_events, received = 0, [], [0]
-    last_image_t, camera_on = None, True
-
-    def absorb() -> None:
-        """Log the commands and score the target points received so far."""
-        commands, targets = bridge.drain()
-        received[0] += len(commands)
-        for t, v, w in commands:
-            if cmd_log:
-                cmd_log.write({"t": t, "v": v, "w": w})
-        for t, xy in targets:
-            scoring.on_target(t, xy)
-
-    bar = tqdm(total=round(duration, 2), unit="sim s", disable=not progress, leave=False, mininterval=0.5)
+    observers = [FollowScoring(metrics, world.target_index)]
+    if out is not None:
+        observers.append(GroundTruthLog(out / "groundtruth.csv", world.names))
     start = time.perf_counter()
-    try:
-        while not stop.is_set() and not rospy.is_shutdown():
-            delivery = robot.next_frame()
-            for capture in robot.drain_captures():
-                if gt_log:
-                    gt_log.write(groundtruth_row(capture, world.names))
-                _score_capture(world, metrics, capture)
-                scoring.on_capture(capture)
-                bridge.publish_truth(capture)
-            if delivery is None:
-                break
-            frame = delivery.frame
-            bridge.advance_clock(world.time)
-            detections = detector.detect(delivery.capture.truth)
-            if bridge.camera_enabled != camera_on:
-                camera_on = bridge.camera_enabled
-                camera_events.append({"t": round(world.time, 4), "enabled": camera_on,
-                                      "last_image_t": last_image_t})
-            if camera_on:
-                bridge.publish_frame(frame, detections)
-                published += 1
-                last_image_t = round(world.time, 4)
-            absorb()
-            bar.update(round(robot.now(), 2) - bar.n)
-        # commands and points still in flight (e.g. the follower's last zero at shutdown)
-        time.sleep(FINAL_WAIT)
-        absorb()
-    finally:
-        bar.close()
-        robot.close()
-        bridge.close()
-        for log in (gt_log, cmd_log):
-            if log is not None:
-                log.close()
+    episode.run(observers + [bridge, follower, Progress(world, duration, progress)],
+                stop=lambda: stop.is_set() or rospy.is_shutdown())
     wall = time.perf_counter() - start
     summary = {"scenario": scenario_name, "source": source, "seed": seed,
                "rate": "fast" if rate is None else rate, "interrupted": stop.is_set(),
                "sim_seconds": round(world.time, 3),
-               **metrics.summary(), "frames_published": published, **scoring.summary(published),
-               "commands_received": received[0], "camera_events": camera_events,
+               **metrics.summary(), "frames_published": bridge.published,
+               **follower.scoring.summary(bridge.published),
+               "commands_received": follower.received, "camera_events": bridge.camera_events,
                "mujoco_warnings": world.warnings(), "rejected_commands": world.robot.rejected_commands}
-    timing = {**wall_timing(world.time, wall), "sim_ms_per_frame": robot.ms_per_frame()}
+    timing = {**wall_timing(world.time, wall), "sim_ms_per_frame": episode.robot.ms_per_frame()}
     if out is not None:
         write_json_atomic(out / "metrics.json", summary)
         write_json_atomic(out / "timing.json", timing)

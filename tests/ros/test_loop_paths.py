@@ -1,6 +1,6 @@
 """The simulator's path and the robot node's path drive the one follow loop alike: the
 same recorded inputs (frames, their detections, odometry, at their stamps) through
-sim.episode.closed_loop and through the node's message intake give the same commands."""
+sim.runner.closed_loop and through the node's message intake give the same commands."""
 import dataclasses
 
 import numpy as np
@@ -16,7 +16,7 @@ from mpf.pipeline import build_pipeline
 from mpf.types import Detection, Frame, Odometry, Pose2D
 from mpf.variants import variant_config
 from sim.backend import TICK, Delivery
-from sim.episode import closed_loop
+from sim.runner import closed_loop
 from tests.ros.test_convert import cloud_msg, image_msg, info_msg, odom_msg, stamp
 
 K = D435I_COLOR_640x360

@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from mpf.cli import main
-from sim.episode import groundtruth_columns
+from sim.observers import groundtruth_columns
 from sim.scenario import SCENES_DIR
 from tests.sim import scenes
 
