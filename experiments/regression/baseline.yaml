@@ -53,12 +53,12 @@ suites:
     variant: oracle
     metrics:
       collisions: {value: 0, better: lower, margin: 0.0}
-      min_person_distance_m: {value: 1.3795, better: higher, margin: 0.15}
-      mean_follow_distance_error_m: {value: 0.0562, better: lower, margin: 0.15}
+      min_person_distance_m: {value: 1.3791, better: higher, margin: 0.15}
+      mean_follow_distance_error_m: {value: 0.0564, better: lower, margin: 0.15}
   - scenario: crowd_react
     variant: WIDTH_GRR
     metrics:
-      target_correct_ratio: {value: 0.9822, better: higher, margin: 0.1}
+      target_correct_ratio: {value: 0.9933, better: higher, margin: 0.1}
       wrong_person_seconds: {value: 0.0, better: lower, margin: 1.0}
-      mean_follow_distance_error_m: {value: 0.9806, better: lower, margin: 0.15}
+      mean_follow_distance_error_m: {value: 0.5783, better: lower, margin: 0.15}
       collisions: {value: 0, better: lower, margin: 0.0}
