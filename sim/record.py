@@ -17,6 +17,7 @@ import numpy as np
 from mpf.backends import topics as T
 from mpf.backends.bag import BagWriter
 from mpf.backends.bag import messages as M
+from mpf.backends.encode import yaw_quaternion
 from mpf.camera import OPTICAL_FROM_LINK
 from mpf.backends.ros.config import RobotNodeConfig
 from mpf.configio import ConfigError
@@ -48,7 +49,7 @@ def odometry_messages(bag: BagWriter, world: World) -> None:
     bag.write(T.ODOMETRY, M.odometry(odom.stamp, T.ODOM_FRAME, T.BASE_FRAME, odom.pose, odom.v, odom.w),
               odom.stamp)
     bag.write(TF, M.tf_message(odom.stamp, [(T.ODOM_FRAME, T.BASE_FRAME, np.array([odom.pose.x, odom.pose.y, 0.0]),
-                                             M.yaw_quaternion(odom.pose.yaw))]), odom.stamp)
+                                             yaw_quaternion(odom.pose.yaw))]), odom.stamp)
 
 
 def gt_box_rows(capture: Capture) -> np.ndarray:

@@ -34,7 +34,8 @@ from std_msgs.msg import Bool, String
 from tf2_msgs.msg import TFMessage
 
 from mpf.backends import topics as T
-from mpf.backends.bag.messages import matrix_quaternion, yaw_quaternion
+from mpf.backends import encode as E
+from mpf.backends.bag.messages import matrix_quaternion
 from mpf.backends.ros.convert import stamp_seconds
 from mpf.camera import OPTICAL_FROM_LINK
 from mpf.logio import CsvLog, write_json_atomic
@@ -46,7 +47,6 @@ from sim.episode import EpisodeSummary, prepare_output, prepare_world, wall_timi
 from sim.metrics import FollowMetrics
 from sim.observers import FollowScoring, GroundTruthLog, Progress
 from sim.record import gt_box_rows
-from sim.ros_bridge import messages as M
 from sim.ros_bridge.scoring import TargetScoring
 from sim.runner import Episode, Observer
 from sim.world import World
@@ -57,6 +57,19 @@ COMMAND_COLUMNS = ("t", "v", "w")
 """commands.csv: arrival sim time (s) and the Twist's linear.x (m/s) and angular.z (rad/s)."""
 FINAL_WAIT = 0.2
 """Wall seconds to collect commands and points still in flight after the last frame."""
+
+
+class Publisher:
+    """A rospy publisher of ``mpf.backends.encode`` messages (rospy.Publisher's arguments)."""
+
+    def __init__(self, topic: str, msg_class, **options):
+        self._pub = rospy.Publisher(topic, msg_class, **options)
+
+    def publish(self, msg: E.Fields) -> None:
+        self._pub.publish(E.to_rospy(msg))
+
+    def get_num_connections(self) -> int:
+        return self._pub.get_num_connections()
 
 
 class SimRosBridge(Observer):
@@ -80,7 +93,7 @@ class SimRosBridge(Observer):
         self.targets: deque[tuple[float, np.ndarray]] = deque()
         self._wall0: float | None = None
         self._paused = start_after > 0
-        pub = rospy.Publisher
+        pub = Publisher
         self.clock = pub("/clock", Clock, queue_size=10)
         self.image = pub(T.IMAGE, Image, queue_size=2)
         self.compressed_image = pub(T.COMPRESSED_IMAGE, CompressedImage, queue_size=2) if compressed else None
@@ -93,16 +106,16 @@ class SimRosBridge(Observer):
         self.boxes = pub(T.GT_BOXES, PointCloud2, queue_size=5)
         self.pause = pub(T.PAUSE, Bool, queue_size=1, latch=True)
         latched = {name: pub(name, String, queue_size=1, latch=True) for name in (T.GT_TARGET, T.GT_PEOPLE_NAMES)}
-        latched[T.GT_TARGET].publish(String(world.names[world.target_index]))
-        latched[T.GT_PEOPLE_NAMES].publish(String(",".join(world.names)))
+        latched[T.GT_TARGET].publish(E.string(world.names[world.target_index]))
+        latched[T.GT_PEOPLE_NAMES].publish(E.string(",".join(world.names)))
         self._latched = latched
         mount = world.camera.mount
         self.tf_static = pub("/tf_static", TFMessage, queue_size=1, latch=True)
-        self.tf_static.publish(M.tf_message(0.0, [
+        self.tf_static.publish(E.tf_message(0.0, [
             (T.BASE_FRAME, T.CAMERA_FRAME, mount.translation(), matrix_quaternion(mount.rotation())),
             (T.CAMERA_FRAME, T.OPTICAL_FRAME, np.zeros(3), matrix_quaternion(OPTICAL_FROM_LINK.T))]))
         if self._paused:
-            self.pause.publish(Bool(True))
+            self.pause.publish(E.boolean(True))
         self.cmd_sub = rospy.Subscriber(T.CMD_VEL, Twist, self._on_cmd, queue_size=10)
         self._subs = [self.cmd_sub,
                       rospy.Subscriber(T.TARGET, PointStamped, self._on_target, queue_size=20),
@@ -127,7 +140,7 @@ class SimRosBridge(Observer):
         image (or its detections); False if ``timeout`` (s, wall) passes first."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            self.clock.publish(M.clock(0.0))
+            self.clock.publish(E.clock(0.0))
             seen = (self.image.get_num_connections() + (self.compressed_image.get_num_connections()
                                                          if self.compressed_image else 0))
             if self.cmd_sub.get_num_connections() > 0 and seen > 0:
@@ -144,7 +157,7 @@ class SimRosBridge(Observer):
             if delay > 0:
                 time.sleep(delay)
         self.sim_now = t
-        self.clock.publish(M.clock(t))
+        self.clock.publish(E.clock(t))
 
     def on_step(self, world: World, command: Command) -> None:
         """Each control step: pace, clock, apply the newest command, odometry and TF."""
@@ -155,21 +168,21 @@ class SimRosBridge(Observer):
         if received is not None:
             self.robot.send(received)
         odom = world.robot.odometry()
-        self.odometry.publish(M.odometry(odom.stamp, T.ODOM_FRAME, T.BASE_FRAME, odom.pose, odom.v, odom.w))
-        self.tf.publish(M.tf_message(odom.stamp, [(T.ODOM_FRAME, T.BASE_FRAME,
+        self.odometry.publish(E.odometry(odom.stamp, T.ODOM_FRAME, T.BASE_FRAME, odom.pose, odom.v, odom.w))
+        self.tf.publish(E.tf_message(odom.stamp, [(T.ODOM_FRAME, T.BASE_FRAME,
                                                    np.array([odom.pose.x, odom.pose.y, 0.0]),
-                                                   yaw_quaternion(odom.pose.yaw))]))
+                                                   E.yaw_quaternion(odom.pose.yaw))]))
         if self._paused and t >= self.start_after:
             self._paused = False
-            self.pause.publish(Bool(False))
+            self.pause.publish(E.boolean(False))
 
     def on_capture(self, capture: Capture) -> None:
         """Ground truth of every capture."""
         t = capture.stamp
-        self.people.publish(M.pose_array(t, T.WORLD_FRAME, [p.pose for p in capture.people]))
-        self.truth_robot.publish(M.odometry(t, T.WORLD_FRAME, T.BASE_FRAME, capture.robot_pose,
+        self.people.publish(E.pose_array(t, T.WORLD_FRAME, [p.pose for p in capture.people]))
+        self.truth_robot.publish(E.odometry(t, T.WORLD_FRAME, T.BASE_FRAME, capture.robot_pose,
                                             capture.robot_v, capture.robot_w))
-        self.boxes.publish(M.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME))
+        self.boxes.publish(E.rows_cloud(gt_box_rows(capture), T.GT_BOX_FIELDS, t, T.OPTICAL_FRAME))
 
     def on_frame(self, delivery: Delivery, command: Command, output: PipelineOutput | None) -> None:
         """At its arrival: the clock, then the frame and its detections (unless the
@@ -185,11 +198,11 @@ class SimRosBridge(Observer):
         if not self._camera_on:
             return
         t, optical = frame.stamp, T.OPTICAL_FRAME
-        self.image.publish(M.image(frame.image, t, optical))
+        self.image.publish(E.image(frame.image, t, optical))
         if self.compressed_image is not None:
-            self.compressed_image.publish(M.compressed_image(frame.image, t, optical))
-        self.info.publish(M.camera_info(frame.camera.intrinsics, t, optical))
-        self.detections.publish(M.rows_cloud(T.detections_to_rows(detections), T.DETECTION_FIELDS, t, optical))
+            self.compressed_image.publish(E.compressed_image(frame.image, t, optical))
+        self.info.publish(E.camera_info(frame.camera.intrinsics, t, optical))
+        self.detections.publish(E.rows_cloud(T.detections_to_rows(detections), T.DETECTION_FIELDS, t, optical))
         self.published += 1
         self._last_image_t = round(t_now, 4)
 

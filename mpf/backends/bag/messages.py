@@ -1,6 +1,7 @@
 """ROS 1 messages of bags through rosbags' Noetic typestore (no ROS installation needed).
 
-Encoders build the messages ``mpf record`` writes; decoders turn the messages a bag
+Encoders build the messages ``mpf record`` writes (mpf.backends.encode's field values,
+filled into rosbags' classes); decoders turn the messages a bag
 holds into mpf types. Message type names are rosbags' ("sensor_msgs/msg/Image"); stamps
 are float seconds in mpf and integer nanoseconds in the bag (``to_ns``). Quaternions are
 (x, y, z, w) as in geometry_msgs.
@@ -10,10 +11,9 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-import cv2
 import numpy as np
 
-from mpf.backends.topics import pack_rows
+from mpf.backends import encode as E
 from mpf.camera import CameraIntrinsics
 from mpf.types import Odometry, Pose2D
 
@@ -39,10 +39,6 @@ def typestore():
     return store
 
 
-def _t(name: str):
-    return typestore().types[name]
-
-
 def to_ns(t: float) -> int:
     """Seconds -> integer nanoseconds (rounded)."""
     return int(round(t * 1e9))
@@ -51,17 +47,6 @@ def to_ns(t: float) -> int:
 def stamp_ns(header) -> int:
     """A std_msgs/Header's stamp in nanoseconds."""
     return int(header.stamp.sec) * 1_000_000_000 + int(header.stamp.nanosec)
-
-
-def header(t: float, frame_id: str):
-    ns = to_ns(t)
-    time = _t("builtin_interfaces/msg/Time")(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-    return _t("std_msgs/msg/Header")(seq=0, stamp=time, frame_id=frame_id)
-
-
-def yaw_quaternion(yaw: float) -> tuple[float, float, float, float]:
-    """Rotation about z by ``yaw`` (rad) as (x, y, z, w)."""
-    return 0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)
 
 
 def quaternion_yaw(q) -> float:
@@ -90,79 +75,48 @@ def quaternion_matrix(q) -> np.ndarray:
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
-def _pose(x: float, y: float, z: float, q) -> object:
-    return _t("geometry_msgs/msg/Pose")(position=_t("geometry_msgs/msg/Point")(x=x, y=y, z=z),
-                                        orientation=_t("geometry_msgs/msg/Quaternion")(
-                                            x=q[0], y=q[1], z=q[2], w=q[3]))
+# ---- encoders: mpf.backends.encode's, as rosbags messages ---------------------------
+
+def _bag(msg: E.Fields):
+    return E.to_rosbags(msg, typestore())
 
 
-def _vector(x: float = 0.0, y: float = 0.0, z: float = 0.0):
-    return _t("geometry_msgs/msg/Vector3")(x=x, y=y, z=z)
+def header(t: float, frame_id: str):
+    return _bag(E.header(t, frame_id))
 
-
-# ---- encoders ---------------------------------------------------------------------
 
 def compressed_image(rgb: np.ndarray, t: float, frame_id: str, quality: int):
     """(H, W, 3) uint8 RGB -> sensor_msgs/CompressedImage, format "jpeg"."""
-    ok, data = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
-                            [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
-    if not ok:
-        raise ValueError("JPEG encoding failed")
-    return _t(COMPRESSED_IMAGE)(header=header(t, frame_id), format="jpeg", data=data.ravel())
+    return _bag(E.compressed_image(rgb, t, frame_id, quality))
 
 
 def camera_info(k: CameraIntrinsics, t: float, frame_id: str):
     """sensor_msgs/CameraInfo of pinhole intrinsics: plumb_bob with zero distortion."""
-    kmat = k.matrix()
-    p = np.hstack([kmat, np.zeros((3, 1))])
-    roi = _t("sensor_msgs/msg/RegionOfInterest")(x_offset=0, y_offset=0, height=0, width=0,
-                                                 do_rectify=False)
-    return _t(CAMERA_INFO)(header=header(t, frame_id), height=k.height, width=k.width,
-                           distortion_model="plumb_bob", D=np.zeros(5), K=kmat.ravel(),
-                           R=np.eye(3).ravel(), P=p.ravel(), binning_x=0, binning_y=0, roi=roi)
+    return _bag(E.camera_info(k, t, frame_id))
 
 
 def odometry(t: float, frame_id: str, child_frame_id: str, pose: Pose2D, v: float, w: float):
     """nav_msgs/Odometry of a planar pose (m, rad) and body rates (m/s, rad/s); zero covariances."""
-    cov = np.zeros(36)
-    return _t(ODOMETRY)(
-        header=header(t, frame_id), child_frame_id=child_frame_id,
-        pose=_t("geometry_msgs/msg/PoseWithCovariance")(
-            pose=_pose(pose.x, pose.y, 0.0, yaw_quaternion(pose.yaw)), covariance=cov),
-        twist=_t("geometry_msgs/msg/TwistWithCovariance")(
-            twist=_t("geometry_msgs/msg/Twist")(linear=_vector(x=v), angular=_vector(z=w)),
-            covariance=cov))
+    return _bag(E.odometry(t, frame_id, child_frame_id, pose, v, w))
 
 
 def tf_message(t: float, transforms: list[tuple[str, str, np.ndarray, tuple]]):
     """tf2_msgs/TFMessage of (parent, child, (3,) translation m, (x, y, z, w)) transforms."""
-    stamped = []
-    for parent, child, translation, q in transforms:
-        tr = _t("geometry_msgs/msg/Transform")(
-            translation=_vector(*map(float, translation)),
-            rotation=_t("geometry_msgs/msg/Quaternion")(x=q[0], y=q[1], z=q[2], w=q[3]))
-        stamped.append(_t("geometry_msgs/msg/TransformStamped")(
-            header=header(t, parent), child_frame_id=child, transform=tr))
-    return _t(TF)(transforms=stamped)
+    return _bag(E.tf_message(t, transforms))
 
 
 def pose_array(t: float, frame_id: str, poses: list[Pose2D]):
     """geometry_msgs/PoseArray of planar poses (z = 0)."""
-    return _t(POSE_ARRAY)(header=header(t, frame_id),
-                          poses=[_pose(p.x, p.y, 0.0, yaw_quaternion(p.yaw)) for p in poses])
+    return _bag(E.pose_array(t, frame_id, poses))
 
 
 def rows_cloud(rows: np.ndarray, names: tuple[str, ...], t: float, frame_id: str):
     """sensor_msgs/PointCloud2 of (N, F) float32 rows (mpf.backends.topics layout)."""
-    body = pack_rows(rows, names)
-    fields = [_t("sensor_msgs/msg/PointField")(name=n, offset=o, datatype=d, count=c)
-              for n, o, d, c in body.pop("fields")]
-    body["data"] = np.frombuffer(body["data"], dtype=np.uint8)
-    return _t(POINT_CLOUD)(header=header(t, frame_id), fields=fields, **body)
+    return _bag(E.rows_cloud(rows, names, t, frame_id))
 
 
 def string(text: str):
-    return _t(STRING)(data=text)
+    return _bag(E.string(text))
 
 
 # ---- decoders ---------------------------------------------------------------------
@@ -180,11 +134,10 @@ def decode_image(msg, msgtype: str) -> np.ndarray:
 
 
 def intrinsics_from_info(msg) -> CameraIntrinsics:
-    """sensor_msgs/CameraInfo -> pinhole intrinsics (distortion ignored).
-
-    Raises ValueError when K holds no focal length or the size is zero.
+    """sensor_msgs/CameraInfo (ROS 1 field K, ROS 2 k) -> pinhole intrinsics (distortion
+    ignored). Raises ValueError when K holds no focal length or the size is zero.
     """
-    k = np.asarray(msg.K, float)
+    k = np.asarray(msg.K if hasattr(msg, "K") else msg.k, float)
     if k.shape != (9,) or not (k[0] > 0 and k[4] > 0) or msg.width == 0 or msg.height == 0:
         raise ValueError("camera_info has no intrinsics (K or size is zero)")
     return CameraIntrinsics(int(msg.width), int(msg.height), float(k[0]), float(k[4]),

@@ -13,6 +13,7 @@ import numpy as np
 
 from mpf.backends import topics
 from mpf.backends.bag.messages import quaternion_yaw
+from mpf.backends.encode import camera_info_fields, image_to_fields, time_fields  # the node's encoders
 from mpf.camera import CameraIntrinsics
 from mpf.types import Detection, Odometry, Pose2D
 
@@ -37,12 +38,6 @@ def stamp_seconds(stamp) -> float:
 def stamp_key(stamp) -> int:
     """A ROS time -> integer nanoseconds (exact key for matching messages by stamp)."""
     return int(stamp.secs) * 1_000_000_000 + int(stamp.nsecs)
-
-
-def time_fields(seconds: float) -> tuple[int, int]:
-    """Seconds -> (secs, nsecs) of a ROS time, rounded to the nearest nanosecond (so a
-    stamp read with ``stamp_seconds`` and written back keeps its ``stamp_key``)."""
-    return divmod(int(round(seconds * 1e9)), 1_000_000_000)
 
 
 def image_from_msg(msg) -> np.ndarray:
@@ -72,13 +67,6 @@ def image_from_compressed(msg) -> np.ndarray:
     return np.ascontiguousarray(bgr[:, :, ::-1])
 
 
-def image_to_fields(image: np.ndarray) -> dict:
-    """(H, W, 3) uint8 RGB -> the sensor_msgs/Image body (all but header), rgb8."""
-    height, width = image.shape[:2]
-    return dict(height=height, width=width, encoding="rgb8", is_bigendian=0,
-                step=3 * width, data=np.ascontiguousarray(image, np.uint8).tobytes())
-
-
 def intrinsics_from_camera_info(msg) -> CameraIntrinsics:
     """sensor_msgs/CameraInfo -> pinhole intrinsics from K (distortion is not modelled)."""
     k = [float(v) for v in msg.K]
@@ -91,14 +79,6 @@ def intrinsics_from_camera_info(msg) -> CameraIntrinsics:
     if fx <= 0 or fy <= 0:
         raise BadInput("camera_info", f"focal length fx {fx}, fy {fy} is not positive")
     return CameraIntrinsics(width, height, fx, fy, cx, cy)
-
-
-def camera_info_fields(k: CameraIntrinsics) -> dict:
-    """Intrinsics -> the sensor_msgs/CameraInfo body (all but header), plumb_bob, no distortion."""
-    return dict(width=k.width, height=k.height, distortion_model="plumb_bob", D=[0.0] * 5,
-                K=[k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0],
-                R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-                P=[k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0])
 
 
 def odometry_from_msg(msg) -> Odometry:
