@@ -16,6 +16,7 @@ import numpy as np
 
 from mpf.backends import topics as T
 from mpf.backends.bag import BagWriter
+from mpf.backends.bag.writer import bag_bytes
 from mpf.backends.bag import messages as M
 from mpf.backends.encode import yaw_quaternion
 from mpf.camera import OPTICAL_FROM_LINK
@@ -96,13 +97,14 @@ class BagRecorder(Observer):
 
 def record_episode(scenario_name: str, out: Path, seconds: float | None = None, seed: int = 0,
                    jpeg_quality: int = 90, overwrite: bool = False, progress: bool = True,
-                   robot_config: RobotNodeConfig = RobotNodeConfig()) -> dict:
+                   robot_config: RobotNodeConfig = RobotNodeConfig(), bag_format: str = "ros1") -> dict:
     """Run ``scenario_name`` with the oracle follower (through the follow loop of
-    ``robot_config``) and write it to the bag ``out``; returns a summary. All validation
-    happens before anything is simulated or written."""
+    ``robot_config``) and write it to the bag ``out`` in ``bag_format`` (ros1, ros2,
+    mcap: mpf.backends.bag.formats); returns a summary. All validation happens before
+    anything is simulated or written."""
     if not 1 <= jpeg_quality <= 100:
         raise ConfigError("--jpeg-quality", "", f"{jpeg_quality} is out of range [1, 100]")
-    writer = BagWriter(out, overwrite, latched=LATCHED)
+    writer = BagWriter(out, overwrite, latched=LATCHED, fmt=bag_format)
     scenario, _, duration, world = prepare_world(scenario_name, seconds, seed)
     detector = OracleDetector(scenario.detector, np.random.default_rng([seed, 0xDE7]))
     start = time.perf_counter()
@@ -116,4 +118,4 @@ def record_episode(scenario_name: str, out: Path, seconds: float | None = None, 
     return {"bag": str(out), "scenario": scenario_name, "seed": seed, "frames": recorder.frames,
             "sim_seconds": round(world.time, 3), "wall_seconds": round(wall, 3),
             "real_time_factor": round(world.time / wall, 3) if wall > 0 else None,
-            "bytes": out.stat().st_size}
+            "format": bag_format, "bytes": bag_bytes(out)}

@@ -46,6 +46,11 @@ GT_PEOPLE = "/ground_truth/people"
 GT_BOXES = "/ground_truth/boxes"
 GT_ROBOT = "/ground_truth/robot"
 
+# foxglove_msgs/ImageAnnotations of the two box lists above (recorded bags), stamped like
+# the image, so that Foxglove's image panel draws them.
+DETECTION_ANNOTATIONS = DETECTIONS + "/annotations"
+GT_BOX_ANNOTATIONS = GT_BOXES + "/annotations"
+
 # Test hook of `mpf sim-ros`: std_msgs/Bool, false stops the camera stream (image,
 # camera_info, detections) as a dead driver would, true restarts it.
 SIM_CAMERA_ENABLED = "/sim/camera_enabled"

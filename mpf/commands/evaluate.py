@@ -8,7 +8,8 @@ HELP = "score pipeline variants open-loop on a recorded bag with ground truth (p
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("bag", help="ROS 1 bag with ground truth (from `mpf record`)")
+    parser.add_argument("bag", help="bag with ground truth (from `mpf record`): ROS 1 FILE.bag, or a ROS 2 "
+                                    "bag folder (sqlite3 or MCAP)")
     parser.add_argument("--pipeline", nargs="+", required=True, metavar="VARIANT",
                         help="variants: WIDTH_GRR, WIDTH_CCF, HEIGHT_CCF, GRR_ST_<N>, GRR_SLT_<N>, CCF_<N>")
     parser.add_argument("--detector", choices=["recorded", "hog", "yolox"], default="recorded",

@@ -1,14 +1,15 @@
-"""`mpf replay BAG`: one pipeline variant open-loop over any ROS 1 bag with a colour
+"""`mpf replay BAG`: one pipeline variant open-loop over any ROS 1 or ROS 2 bag with a colour
 image topic; writes its result file and an annotated video (and metrics with ground truth)."""
 from __future__ import annotations
 
 import argparse
 
-HELP = "run a pipeline variant open-loop over a ROS 1 bag's images (result file, video, metrics if ground truth)"
+HELP = "run a pipeline variant open-loop over a ROS 1 or ROS 2 bag's images (result file, video, metrics if ground truth)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("bag", help="ROS 1 bag with a colour image topic")
+    parser.add_argument("bag", help="bag with a colour image topic: ROS 1 FILE.bag, or a ROS 2 bag folder "
+                                    "(sqlite3 or MCAP)")
     parser.add_argument("--image-topic", default=None,
                         help="sensor_msgs/Image (rgb8, bgr8, mono8) or CompressedImage topic (default: the only one)")
     parser.add_argument("--pipeline", default="WIDTH_GRR", metavar="VARIANT", help="variant (default WIDTH_GRR)")

@@ -31,11 +31,15 @@ IMAGE_TYPES = (COMPRESSED_IMAGE, IMAGE)
 
 @lru_cache(maxsize=1)
 def typestore():
-    """The ROS 1 Noetic typestore plus tf2_msgs/TFMessage (which rosbags lacks)."""
+    """The ROS 1 Noetic typestore plus tf2_msgs/TFMessage (which rosbags lacks) and the
+    foxglove_msgs image annotations."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    from mpf.backends.bag import foxglove
 
     store = get_typestore(Stores.ROS1_NOETIC)
     store.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", TF))
+    foxglove.register(store)
     return store
 
 

@@ -1,4 +1,6 @@
-"""An open ROS 1 bag: its topics and its messages, decoded, with damage counted.
+"""An open bag (ROS 1 file, or rosbag2 folder with sqlite3 or MCAP storage, through
+rosbags' AnyReader with the definitions the bag carries): its topics and its messages,
+decoded, with damage counted.
 
 A bag whose index cannot be read (truncated, not closed, damaged index) is rejected
 with a one-line ConfigError. A message that does not deserialize is skipped and counted
@@ -13,7 +15,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
 
-from mpf.backends.bag.messages import typestore
+from rosbags.highlevel import AnyReader, AnyReaderError
+from rosbags.rosbag1 import ReaderError as Reader1Error
+from rosbags.rosbag2 import ReaderError as Reader2Error
+
+from mpf.backends.bag.formats import bag_location
 from mpf.configio import ConfigError
 
 
@@ -31,11 +37,13 @@ class TopicInfo:
 
 
 DAMAGE = (struct.error, AssertionError, EOFError, ValueError, KeyError, IndexError, OSError)
-"""What rosbags and its decompressors raise, besides ReaderError, on damaged bytes."""
+"""What rosbags and its decompressors raise, besides their reader errors, on damaged bytes."""
+READ_ERRORS = (AnyReaderError, Reader1Error, Reader2Error)
 
 
 class BagFile:
-    """A ROS 1 bag opened for reading; use as a context manager.
+    """A bag opened for reading (a ROS 1 file ``NAME.bag``, a rosbag2 folder or the
+    .db3/.mcap file in one); use as a context manager.
 
     ``skipped`` counts per topic the messages that did not deserialize (or that a
     consumer rejected through ``skip``); ``unreadable`` counts the indexed messages after
@@ -43,18 +51,21 @@ class BagFile:
     """
 
     def __init__(self, path: str | Path):
-        from rosbags.rosbag1 import Reader, ReaderError
-
         self.path = Path(path)
-        if not self.path.is_file():
+        if not self.path.exists():
             raise ConfigError(str(self.path), "", "bag file not found")
-        self._reader = Reader(self.path)
+        location, self.kind = bag_location(self.path)
+        if self.kind == "ROS 1" and location.suffix != ".bag":
+            raise ConfigError(str(self.path), "", "not a bag: a ROS 1 bag is a file NAME.bag, a ROS 2 bag a "
+                              "folder with metadata.yaml")
         try:
+            self._reader = AnyReader([location])
             self._reader.open()
-        except (ReaderError, *DAMAGE) as exc:
+        except (*READ_ERRORS, *DAMAGE) as exc:
             reason = " ".join(str(exc).split())[:160] or type(exc).__name__
-            raise ConfigError(str(self.path), "", f"not a readable ROS 1 bag ({reason}); a truncated or "
-                              "unclosed bag needs `rosbag reindex` first") from None
+            fix = "needs `rosbag reindex` first" if self.kind == "ROS 1" else "needs `ros2 bag reindex` first"
+            raise ConfigError(str(self.path), "", f"not a readable {self.kind} bag ({reason}); a truncated or "
+                              f"unclosed bag {fix}") from None
         self.topics = {name: TopicInfo(info.msgtype or "?", info.msgcount)
                        for name, info in self._reader.topics.items()}
         self.seconds = self._reader.duration * 1e-9 if self._reader.message_count else 0.0
@@ -94,27 +105,24 @@ class BagFile:
 
     def messages(self, topics: list[str]) -> Iterator[tuple[str, str, object]]:
         """(topic, msgtype, message) of ``topics`` in bag-time order, damaged ones skipped."""
-        from rosbags.rosbag1 import ReaderError
-
         connections = [c for c in self._reader.connections if c.topic in topics]
         if not connections:
             return
         total = sum(c.msgcount for c in connections)
         seen = 0
-        store = typestore()
         stream = self._reader.messages(connections=connections)
         while True:
             try:
                 connection, _, raw = next(stream)
             except StopIteration:
                 return
-            except (ReaderError, *DAMAGE):
+            except (*READ_ERRORS, *DAMAGE):
                 self.unreadable += total - seen
                 return
             seen += 1
             try:
-                msg = store.deserialize_ros1(raw, connection.msgtype)
-            except DAMAGE:
+                msg = self._reader.deserialize(raw, connection.msgtype)
+            except (*READ_ERRORS, *DAMAGE):
                 self.skip(connection.topic)
                 continue
             yield connection.topic, connection.msgtype, msg
