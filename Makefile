@@ -4,7 +4,7 @@
 VENV        := .venv
 BIN         := $(VENV)/bin
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1 libosmesa6 postgresql-15 \
-                ros-core python3-rospy python3-rostopic python3-std-msgs python3-sensor-msgs \
+                ros-core python3-rospy python3-rostopic python3-roslaunch python3-std-msgs python3-sensor-msgs \
                 python3-geometry-msgs python3-nav-msgs python3-tf2-msgs python3-rosgraph-msgs
 export MUJOCO_GL ?= egl
 
