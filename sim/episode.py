@@ -28,11 +28,12 @@ from sim.followers import OracleFollower
 from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
 from sim.observers import FollowScoring, GroundTruthLog, PipelineLog, Progress, SafetyScoring, VideoOverlay
 from sim.pipeline_eval import PipelineMetrics, StageTiming
+from sim.plot import RunPlot
 from sim.runner import Episode, no_detections
 from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.world import World
 
-RUN_FILES = ("metrics.json", "timing.json", "groundtruth.csv", "frames.csv", "timing.csv", "video.mp4")
+RUN_FILES = ("metrics.json", "timing.json", "groundtruth.csv", "frames.csv", "timing.csv", "video.mp4", "plot.png")
 
 
 def prepare_output(out: Path, overwrite: bool, files: tuple[str, ...] = RUN_FILES) -> None:
@@ -107,6 +108,7 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         observers.append(PipelineLog(out, world, scoring, stage_timing, 1.0 / scenario.camera.fps))
     if video:
         observers.append(VideoOverlay(world, out / "video.mp4"))
+    observers.append(RunPlot(out, world, metrics.contacts, pipeline is not None, scenario.detector.min_visible_fraction))
     start = time.perf_counter()
     episode.run(observers + [Progress(world, duration, progress)])
     wall = time.perf_counter() - start
@@ -160,6 +162,6 @@ def run_command(args: argparse.Namespace) -> int:
                                   pipeline_name=(args.pipeline or "WIDTH_GRR") if pipeline is not None else None)
     print_metrics({**metrics, **timing})
     written = ["metrics.json", "timing.json", "groundtruth.csv"] + (
-        ["frames.csv", "timing.csv"] if pipeline else []) + (["video.mp4"] if args.video else [])
+        ["frames.csv", "timing.csv"] if pipeline else []) + (["video.mp4"] if args.video else []) + ["plot.png"]
     print("wrote " + ", ".join(f"{out}/{name}" for name in written))
     return 0

@@ -72,8 +72,17 @@ def console_table(results: list[EpisodeResult]) -> str:
     return "\n".join("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows)
 
 
+def plot_link(result: EpisodeResult) -> str:
+    """A markdown link to the episode's plot.png (relative to report.md), or "-"."""
+    if result.outcome.error is not None:
+        return "-"
+    return f"[plot](episodes/{result.outcome.job.name}/plot.png)"
+
+
 def markdown(suite: str, results: list[EpisodeResult], wall: float) -> str:
+    """report.md: the table (with each episode's plot linked) and the failures."""
     rows = table_rows(results)
+    rows = [rows[0] + ["plot"]] + [row + [plot_link(r)] for row, r in zip(rows[1:], results)]
     failures = [line for r in results for line in r.failures()]
     lines = [f"# Regression report: suite `{suite}`", "",
              f"{sum(r.passed for r in results)}/{len(results)} episodes pass; wall time {wall:.1f} s.", "",

@@ -12,6 +12,7 @@ import yaml
 
 from mpf.cli import main
 from sim.observers import groundtruth_columns
+from sim.plot import SIZE_PX
 from sim.scenario import SCENES_DIR
 from tests.sim import scenes
 
@@ -42,10 +43,27 @@ def test_run_writes_metrics_groundtruth_and_video(tmp_path, capsys):
     assert rows[0]["alice.u_tl"] != "" and rows[0]["bob.u_tl"] == ""  # bob waits out of view
     assert 0.0 < float(rows[0]["alice.visible_fraction"]) <= 1.0
     assert (out / "video.mp4").stat().st_size > 10_000
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json", "video.mp4"]
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "plot.png", "timing.json",
+                                                     "video.mp4"]
+    assert png_size(out / "plot.png") == SIZE_PX  # the oracle's: map and distance, no pipeline rows
     printed = capsys.readouterr().out
     assert "mean_follow_distance_error_m" in printed and "real_time_factor" in printed
     assert f"{out}/timing.json" in printed
+
+
+def png_size(path) -> tuple[int, int]:
+    """(width, height) px from a PNG's IHDR chunk; fails if the file is not a PNG."""
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def test_a_pipeline_run_plots_its_estimates_and_choices(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(["default", "--out", out, "--seconds", 1.5, "--pipeline", "WIDTH_GRR"]) == 0
+    assert png_size(out / "plot.png") == SIZE_PX
+    assert f"{out}/plot.png" in capsys.readouterr().out
+    assert not list(out.glob("*.tmp"))
 
 
 def test_a_second_run_into_the_same_folder_needs_overwrite(tmp_path, capsys):
