@@ -104,7 +104,7 @@ def test_a_killed_pipeline_run_keeps_both_logs_and_the_next_run_never_mixes(tmp_
 
     with redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.5", "--quiet", "--overwrite"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]  # old logs gone
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "plot.png", "timing.json"]  # old logs gone
     header, rows = read_log(out / "groundtruth.csv")
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["controller"] == "oracle" and metrics["frames"] == len(rows)
@@ -133,7 +133,7 @@ def test_a_summary_write_cut_short_leaves_the_old_file_and_the_next_run_clears_i
     assert "holds a previous run (metrics.json.abc123.tmp)" in err.getvalue()
     with redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.2", "--quiet", "--overwrite"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "plot.png", "timing.json"]
 
 
 def test_leftover_timing_files_alone_count_as_a_previous_run(tmp_path):
@@ -149,7 +149,7 @@ def test_leftover_timing_files_alone_count_as_a_previous_run(tmp_path):
     (out / "timing.csv").write_text("t,ms_detect\n")
     with redirect_stdout(io.StringIO()):
         assert main(["run", "default", "--out", str(out), "--seconds", "0.2", "--quiet", "--overwrite"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "timing.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["groundtruth.csv", "metrics.json", "plot.png", "timing.json"]
 
 
 SUMMARY_WRITE = re.compile(r"\.write_text\(|\bjson\.dump\(|\byaml\.(safe_)?dump\([^)]*,\s*\w+\)|"

@@ -59,7 +59,7 @@ def test_two_runs_give_identical_logs_and_metrics(tmp_path, kind, seconds):
     names = DETERMINISTIC + (("frames.csv",) if pipeline else ())
     for name in names:
         assert (first / name).read_bytes() == (second / name).read_bytes(), f"{name} differs between runs"
-    expected = set(names) | {"timing.json"} | ({"timing.csv"} if pipeline else set())
+    expected = set(names) | {"timing.json", "plot.png"} | ({"timing.csv"} if pipeline else set())
     assert {p.name for p in first.iterdir()} == expected
 
     metrics = json.loads((first / "metrics.json").read_text())
