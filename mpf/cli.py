@@ -9,6 +9,9 @@ import sys
 from mpf.configio import ConfigError, MissingExtra
 
 EXIT_BAD_INPUT = 2
+EXTRA_OF = {"mujoco": "sim", "gymnasium": "sim", "trimesh": "sim", "optuna": "tune", "torch": "torch",
+            "onnx": "train", "distributed": "cluster", "dask": "cluster", "psycopg": "cluster"}
+"""The optional extra (pyproject.toml) that installs each top-level module."""
 
 
 def _add_run(sub: argparse._SubParsersAction) -> None:
@@ -149,6 +152,13 @@ def main(argv: list[str] | None = None) -> int:
             return tune_command(args)
         if args.command in COMMAND_MODULES:
             return _command_module(args.command).run(args)
+    except ModuleNotFoundError as exc:
+        module = (exc.name or "").split(".")[0]
+        if module not in EXTRA_OF:
+            raise
+        missing = MissingExtra(f"mpf {args.command}", EXTRA_OF[module], module)
+        print(f"mpf {args.command}: error: {missing}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except (ConfigError, MissingExtra) as exc:
         print(f"mpf {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
