@@ -20,7 +20,7 @@ from mpf.logio import write_text_atomic
 
 SCENARIOS = ("default", "close_range", "pass_and_return", "room_lookalike")
 VARIANTS = ("oracle", "WIDTH_GRR", "GRR_ST_64", "WIDTH_CCF", "HEIGHT_CCF")
-COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds", "collisions",
+COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds", "collisions", "at_fault_collisions",
            "mean_follow_distance_error_m", "distance_error_m_median", "box_center_error_px_median")
 
 
