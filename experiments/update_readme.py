@@ -1,4 +1,4 @@
-"""Rewrite the generated parts of README.md in place.
+"""Rewrite the generated parts of README.md and docs/*.md in place.
 
     .venv/bin/python -m experiments.update_readme
 
@@ -14,7 +14,8 @@ from experiments.scenario_fields import markdown
 from mpf.logio import write_text_atomic
 
 REPO = Path(__file__).resolve().parent.parent
-README = REPO / "README.md"
+PAGES = (REPO / "README.md", *sorted((REPO / "docs").glob("*.md")))
+"""The documentation pages that may hold generated blocks."""
 BEGIN, END = "<!-- scenario-fields:begin -->", "<!-- scenario-fields:end -->"
 INCLUDE = re.compile(r"(<!-- include:(?P<path>[^ ]+?):begin -->\n)(?P<body>.*?)(<!-- include:(?P=path):end -->)",
                      re.DOTALL)
@@ -26,15 +27,20 @@ def included(text: str) -> list[tuple[str, str]]:
 
 
 def render(text: str) -> str:
-    """``text`` with the scenario fields and every include block regenerated."""
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    text = f"{head}{BEGIN}\n{markdown()}\n{END}{tail}"
+    """``text`` with the scenario fields (if it has the block) and every include block
+    regenerated."""
+    if BEGIN in text:
+        head, rest = text.split(BEGIN, 1)
+        _, tail = rest.split(END, 1)
+        text = f"{head}{BEGIN}\n{markdown()}\n{END}{tail}"
     return INCLUDE.sub(lambda m: m[1] + (REPO / m["path"]).read_text().strip() + "\n" + m[4], text)
 
 
 def update() -> None:
-    write_text_atomic(README, render(README.read_text()))
+    for page in PAGES:
+        text = page.read_text()
+        if render(text) != text:
+            write_text_atomic(page, render(text))
 
 
 if __name__ == "__main__":
