@@ -19,7 +19,7 @@ does not define its AP's threshold range.
 
 Seeds: the reported tables use only EVAL_SEEDS (100, 101). Nothing is tuned on them:
 `mpf tune` tunes on seeds 0..K-1 (K <= 100) and holds out 1000.., and the regression suites
-(experiments/regression/suites.yaml) run seeds 0..2.
+(sim/regress/data/suites.yaml) run seeds 0..2.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Committed regression thresholds and the comparison of episodes against them.
 
-experiments/regression/baseline.yaml::
+sim/regress/data/baseline.yaml::
 
     suites:
       SUITE:
@@ -22,7 +22,10 @@ sim/regress/baseline.py).
 from __future__ import annotations
 
 import math
+import site
+import sysconfig
 from dataclasses import dataclass, field
+from importlib.resources import files
 from pathlib import Path
 from typing import Literal
 
@@ -32,7 +35,7 @@ from mpf.configio import ConfigError, load, read_yaml
 from mpf.logio import write_text_atomic
 from sim.regress.suites import ORACLE, Job
 
-BASELINE_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "baseline.yaml"
+BASELINE_FILE = files("sim.regress") / "data" / "baseline.yaml"
 
 PIPELINE_METRICS = ("target_correct_ratio", "wrong_person_seconds", "mean_follow_distance_error_m", "collisions")
 ORACLE_METRICS = ("collisions", "min_person_distance_m", "mean_follow_distance_error_m")
@@ -178,6 +181,22 @@ HEADER = "\n".join("# " + line if line else "#" for line in __doc__.splitlines()
 #
 # Written by `mpf regress --update-baseline`; review the diff before committing.
 """
+
+
+def _installed_dirs() -> set[Path]:
+    """Folders that hold installed (non-editable) packages: site-packages and the like."""
+    paths = sysconfig.get_paths()
+    dirs = [paths["purelib"], paths["platlib"], *site.getsitepackages(), site.getusersitepackages()]
+    return {Path(d).resolve() for d in dirs}
+
+
+def check_writable(path: str | Path) -> None:
+    """Refuse to rewrite a baseline inside an installed package: the packaged default is
+    rewritten in a source checkout (editable install); an installed copy needs --baseline FILE."""
+    resolved = Path(path).resolve()
+    if any(resolved.is_relative_to(d) for d in _installed_dirs()):
+        raise ConfigError("--update-baseline", "", f"{path} is inside the installed package; "
+                          "give --baseline FILE (a copy of it) to rewrite that file instead")
 
 
 def write_baseline(baseline: Baseline, path: str | Path = BASELINE_FILE) -> None:

@@ -9,7 +9,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from mpf.configio import ConfigError
-from sim.regress.baseline import BASELINE_FILE, check_episode, load_baseline, updated, write_baseline
+from sim.regress.baseline import BASELINE_FILE, check_episode, check_writable, load_baseline, updated, write_baseline
 from sim.regress.report import EpisodeResult, console_table, write_report
 from sim.regress.engines import Engine, make_engine
 from sim.regress.faults import fault_checks, load_faults
@@ -41,6 +41,8 @@ def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None
     for flag, value in (("--jobs", jobs), ("--seeds", seeds)):
         if value is not None and value < 1:
             raise ConfigError(flag, "", f"{value} is not allowed; need at least 1")
+    if update_baseline:
+        check_writable(baseline_file)
     suite = load_suite(suite_name, suites_file)
     baseline = load_baseline(baseline_file)
     job_list = suite_jobs(suite, seeds)

@@ -1,6 +1,6 @@
 """Faults of the fault-injection suites: scenario overlays with fixed safety thresholds.
 
-experiments/regression/faults.yaml::
+sim/regress/data/faults.yaml::
 
     faults:
       NAME:
@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
 from mpf.configio import ConfigError, load, read_yaml
 from sim.regress.baseline import Check, Threshold, at_fault_check
 
-FAULTS_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "faults.yaml"
+FAULTS_FILE = files("sim.regress") / "data" / "faults.yaml"
 BLACKOUT_STOP_S = 0.3
 """Largest allowed time (s) from the last frame arrival before a blackout to a zero command."""
 

@@ -1,6 +1,6 @@
 """Regression suites: which (scenario, variant) episodes run over which seeds.
 
-experiments/regression/suites.yaml::
+sim/regress/data/suites.yaml::
 
     suites:
       NAME:
@@ -13,17 +13,18 @@ experiments/regression/suites.yaml::
 ``variant`` is ``oracle`` (the ground-truth follower) or a pipeline variant name
 (mpf.variants). A (scenario, variant) pair appears at most once per suite (per fault,
 for entries with faults): it is the key of the suite's baseline entry. An entry with ``faults`` (names in
-experiments/regression/faults.yaml, sim/regress/faults.py) runs once per fault and seed
+sim/regress/data/faults.yaml, sim/regress/faults.py) runs once per fault and seed
 with that fault's overlay and is held to the fault's fixed thresholds instead.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from importlib.resources import files
 from pathlib import Path
 
 from mpf.configio import ConfigError, load, read_yaml
 
-SUITES_FILE = Path(__file__).resolve().parents[2] / "experiments" / "regression" / "suites.yaml"
+SUITES_FILE = files("sim.regress") / "data" / "suites.yaml"
 ORACLE = "oracle"
 
 
@@ -37,7 +38,7 @@ class SuiteEpisode:
     seconds: float | None = field(default=None, metadata=dict(
         doc="sim seconds per episode (null: the scenario's duration)", unit="s", range=(0.0, None)))
     faults: tuple[str, ...] = field(default=(), metadata=dict(
-        doc="fault names (experiments/regression/faults.yaml); each runs over every seed"))
+        doc="fault names (sim/regress/data/faults.yaml); each runs over every seed"))
 
     @property
     def key(self) -> tuple[str, str]:

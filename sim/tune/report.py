@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +20,7 @@ from sim.tune.space import apply, load_space, nested
 from sim.tune.storage import open_store
 from sim.tune.study import DEFAULT_VARIANT, TuneSettings, check_settings, evaluate, open_study, run_workers
 
-DEFAULT_PARAMS = Path(__file__).resolve().parents[2] / "experiments" / "configs" / "tune_controller.yaml"
+DEFAULT_PARAMS = files("sim.tune") / "data" / "tune_controller.yaml"
 
 
 def _merge(base: dict, changes: dict) -> dict:

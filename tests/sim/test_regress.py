@@ -150,3 +150,15 @@ def test_bad_arguments_raise_before_anything_runs(tmp_path):
     with pytest.raises(ConfigError, match="--jobs"):
         regress_command(parse("--jobs", "0", "--out", str(tmp_path / "o")))
     assert not (tmp_path / "o").exists()
+
+
+def test_update_baseline_writes_the_checkout_copy_and_refuses_an_installed_one(tmp_path, monkeypatch):
+    import sim.regress.baseline as baseline_module
+
+    baseline_module.check_writable(baseline_module.BASELINE_FILE)  # this checkout: rewritable
+    installed = tmp_path / "site-packages"
+    monkeypatch.setattr(baseline_module, "_installed_dirs", lambda: {installed})
+    with pytest.raises(ConfigError, match=r"--update-baseline: .* inside the installed package; give --baseline FILE"):
+        run_suite("smoke", tmp_path / "o", jobs=1, baseline_file=installed / "sim/regress/data/baseline.yaml",
+                  update_baseline=True)
+    assert not (tmp_path / "o").exists()

@@ -1,6 +1,6 @@
 # Committed regression thresholds and the comparison of episodes against them.
 #
-# experiments/regression/baseline.yaml::
+# sim/regress/data/baseline.yaml::
 #
 #     suites:
 #       SUITE:

@@ -1,11 +1,11 @@
 # Faults of the fault-injection suites (`mpf regress --suite faults` / `faults_ci`).
 # Format: sim/regress/faults.py. Each fault is a partial scenario (`overlay`) merged into
-# the suite's scenarios; every field it sets is a documented scenario option (README
-# "Scenarios": camera.*, detector.*, arena.lighting.changes, faults.*). Every episode
+# the suite's scenarios; every field it sets is a documented scenario option
+# (docs/scenarios.md: camera.*, detector.*, arena.lighting.changes, faults.*). Every episode
 # with a fault must have no collision with a person, no approach violation (v > 0 toward
 # a person ahead within the footprint's half width and closer than 0.5 m), a stop within
 # 0.3 s of the last frame arrival before each blackout, and at most `wrong_person_bound`
-# seconds following another person. Bounds: the README's fault section gives the reasoning.
+# seconds following another person. Bounds: docs/regression.md (faults) gives the reasoning.
 faults:
   drops_20:
     description: 20 % of the frames dropped at random
