@@ -27,6 +27,7 @@ demo: setup
 	$(BIN)/mpf run default --controller oracle --out runs/demo --video --overwrite
 
 test: setup
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict -q -d runs/site
 	$(BIN)/python -m pytest -n 2 -q -m "not realtime"
 	$(BIN)/python -m pytest -q -p no:xdist -m realtime
 
