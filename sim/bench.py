@@ -6,7 +6,6 @@ measured in child processes pinned to one core (1 render thread) and to two core
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import os
@@ -65,12 +64,13 @@ def pinned_episode(scenario: str, seconds: float, cores: list[int],
                 json.loads((Path(out) / "timing.json").read_text()), rows)
 
 
-def bench_pipeline(args: argparse.Namespace) -> int:
-    """Per-stage ms/frame of the pipeline in a closed-loop episode on one core."""
-    extra = ("--pipeline", args.variant) + (("--config", args.config) if args.config else ())
-    m, timing, rows = pinned_episode(args.scenario, args.seconds, [0], extra)
-    people = len(load_scenario(args.scenario)[0].people)
-    print(f"pipeline {args.variant}{' + ' + args.config if args.config else ''} on {args.scenario} "
+def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds: float) -> None:
+    """Print the per-stage ms/frame of pipeline ``variant`` (with the ``config`` file, if
+    any) in a closed-loop episode of ``seconds`` sim seconds on one core."""
+    extra = ("--pipeline", variant) + (("--config", config) if config else ())
+    m, timing, rows = pinned_episode(scenario_name, seconds, [0], extra)
+    people = len(load_scenario(scenario_name)[0].people)
+    print(f"pipeline {variant}{' + ' + config if config else ''} on {scenario_name} "
           f"({people} people, 640x360), one core, torch and render threads 1, {len(rows)} frames:")
     stages = [f"ms_{s}" for s in STAGES]
     totals = np.array([[float(r[c]) for c in stages] for r in rows if r["ms_detect"]])
@@ -81,21 +81,20 @@ def bench_pipeline(args: argparse.Namespace) -> int:
           f"   (target <= 15 ms)")
     print(f"  episode real-time factor {timing['real_time_factor']:.2f}, "
           f"target_correct_ratio {m['target_correct_ratio']}")
-    scenario, source = load_scenario(args.scenario)
+    scenario, source = load_scenario(scenario_name)
     rgb, _ = render_ms(World(resolve_scenario(scenario, 0), source, 0))
     features = np.median(totals[:, STAGES.index("features")])
     print(f"  features / RGB render (median of 40, this process): {features:.2f} / {rgb:.2f} ms "
           f"= {features / rgb:.2f}x")
-    return 0
 
 
-def bench_command(args: argparse.Namespace) -> int:
-    if args.what == "pipeline":
-        return bench_pipeline(args)
-    scenario, source = load_scenario(args.scenario)
+def bench_sim(scenario_name: str, seconds: float) -> None:
+    """Print the physics rate, the render cost and the real-time factor of oracle episodes
+    of ``seconds`` sim seconds pinned to one and to two cores."""
+    scenario, source = load_scenario(scenario_name)
     world = World(resolve_scenario(scenario, 0), source, 0)
     cam = scenario.camera
-    print(f"scenario {args.scenario}: {cam.resolution[0]}x{cam.resolution[1]} at {cam.fps} Hz, "
+    print(f"scenario {scenario_name}: {cam.resolution[0]}x{cam.resolution[1]} at {cam.fps} Hz, "
           f"{len(scenario.people)} people, {world.model.ngeom} geoms, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
     rates = [physics_steps_per_second(world) for _ in range(3)]
     print(f"physics: {np.median(rates):,.0f} steps/s (timestep {world.model.opt.timestep} s, "
@@ -103,8 +102,7 @@ def bench_command(args: argparse.Namespace) -> int:
     rgb, seg = render_ms(world)
     print(f"render: RGB {rgb:.1f} ms/frame, segmentation {seg:.1f} ms/frame (median of 40)")
     for label, cores in (("1 thread, 1 core ", [0]), ("2 threads, 2 cores", [0, 1])):
-        m, timing, _ = pinned_episode(args.scenario, args.seconds, cores)
+        m, timing, _ = pinned_episode(scenario_name, seconds, cores)
         parts = ", ".join(f"{k} {v:.1f}" for k, v in timing["sim_ms_per_frame"].items())
         print(f"oracle episode, {label}: real-time factor {timing['real_time_factor']:.2f} "
               f"({m['sim_seconds']:.0f} sim s in {timing['wall_seconds']:.1f} s; ms/frame: {parts})")
-    return 0

@@ -6,7 +6,6 @@ timing.csv (per frame) and timing.json (per run) beside them.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import math
 import time
@@ -148,20 +147,3 @@ def print_metrics(summary: dict) -> None:
         if isinstance(value, dict):
             value = ", ".join(f"{k} {v}" for k, v in value.items())
         print(f"{key:<{width}}  {value}")
-
-
-def run_command(args: argparse.Namespace) -> int:
-    from mpf.variants import load_pipeline_config
-
-    out = Path(args.out)
-    pipeline = None
-    if args.pipeline is not None or args.config is not None:
-        pipeline = load_pipeline_config(args.pipeline or "WIDTH_GRR", args.config)
-    metrics, timing = run_episode(args.scenario, out, args.seconds, args.seed, args.video, args.overwrite,
-                                  progress=not args.quiet, pipeline=pipeline,
-                                  pipeline_name=(args.pipeline or "WIDTH_GRR") if pipeline is not None else None)
-    print_metrics({**metrics, **timing})
-    written = ["metrics.json", "timing.json", "groundtruth.csv"] + (
-        ["frames.csv", "timing.csv"] if pipeline else []) + (["video.mp4"] if args.video else []) + ["plot.png"]
-    print("wrote " + ", ".join(f"{out}/{name}" for name in written))
-    return 0

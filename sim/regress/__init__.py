@@ -1,6 +1,5 @@
 """Regression suites (`mpf regress`): seeded episodes in parallel workers compared with
-committed thresholds (experiments/regression/)."""
-from sim.regress.command import RegressResult, regress_command, run_suite
+committed thresholds (sim/regress/data/)."""
+from sim.regress.command import RegressResult, run_suite
 
-__all__ = ["RegressResult", "regress_command", "run_suite"]
-
+__all__ = ["RegressResult", "run_suite"]

@@ -1,7 +1,6 @@
 """`mpf regress`: run a suite, compare with the committed baseline, report, exit code."""
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +9,7 @@ from tqdm import tqdm
 
 from mpf.configio import ConfigError
 from sim.regress.baseline import BASELINE_FILE, check_episode, check_writable, load_baseline, updated, write_baseline
-from sim.regress.report import EpisodeResult, console_table, write_report
+from sim.regress.report import EpisodeResult, write_report
 from sim.regress.engines import Engine, make_engine
 from sim.regress.faults import fault_checks, load_faults
 from sim.regress.suites import ORACLE, SUITES_FILE, load_suite, suite_jobs
@@ -76,25 +75,3 @@ def run_suite(suite_name: str, out: str | Path, jobs: int = 2, seeds: int | None
     wall = time.perf_counter() - start
     write_report(out, suite_name, str(baseline_file), results, wall)
     return RegressResult(results, wall)
-
-
-def regress_command(args: argparse.Namespace) -> int:
-    """Run ``mpf regress``; 0 when every episode passes, 1 otherwise (ConfigError propagates)."""
-    baseline = args.baseline or str(BASELINE_FILE)
-    engine = make_engine(args.engine, args.jobs, args.address)
-    run = run_suite(args.suite, args.out, args.jobs, args.seeds, baseline, args.suites_file or str(SUITES_FILE),
-                    args.update_baseline, progress=not args.quiet, engine=engine)
-    print(console_table(run.results))
-    if args.update_baseline:
-        done = not any(r.outcome.error for r in run.results)
-        print(f"{'rewrote' if done else 'did NOT rewrite (an episode failed)'} {baseline} "
-              f"for suite {args.suite}")
-    print(f"wrote {Path(args.out) / 'report.md'}, {Path(args.out) / 'report.json'} "
-          f"({run.wall_seconds:.1f} s wall)")
-    if run.passed:
-        print(f"PASS: all {len(run.results)} episodes of suite {args.suite}")
-        return 0
-    print(f"FAIL: {len(run.failures())} failure(s) in suite {args.suite}:")
-    for line in run.failures():
-        print("  " + line)
-    return 1

@@ -1,7 +1,6 @@
 """The end of a study: held-out comparison, best config file, summary and history plot."""
 from __future__ import annotations
 
-import argparse
 import os
 import time
 from importlib.resources import files
@@ -16,7 +15,7 @@ from mpf.configio import read_yaml
 from mpf.logio import write_json_atomic, write_text_atomic
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import COMPONENTS
-from sim.tune.space import apply, load_space, nested
+from sim.tune.space import apply, nested
 from sim.tune.storage import open_store
 from sim.tune.study import DEFAULT_VARIANT, TuneSettings, check_settings, evaluate, open_study, run_workers
 
@@ -121,13 +120,3 @@ def print_summary(summary: dict) -> None:
     for name in COMPONENTS:
         print(f"  {name:<20} {old[name]:8.4f} -> {new[name]:8.4f}")
     print("wrote " + ", ".join(summary["files"].values()))
-
-
-def tune_command(args: argparse.Namespace) -> int:
-    settings = TuneSettings(
-        study=args.study, scenarios=tuple(s for s in args.scenarios.split(",") if s), trials=args.trials,
-        space=load_space(args.params or DEFAULT_PARAMS), config=Path(args.config) if args.config else None,
-        storage=args.storage, jobs=args.jobs, mode=args.mode, seeds=args.seeds,
-        holdout_seeds=args.holdout_seeds, seconds=args.seconds, seed=args.seed)
-    print_summary(tune(settings, plot=args.plot))
-    return 0

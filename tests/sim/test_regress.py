@@ -12,7 +12,8 @@ import yaml
 
 from mpf.configio import ConfigError
 from mpf.cli import build_parser
-from sim.regress import regress_command, run_suite
+from sim.commands.regress import run as regress_command
+from sim.regress import run_suite
 from sim.regress.baseline import Threshold, check_episode, load_baseline, updated, write_baseline
 from sim.regress.report import table_rows
 from sim.regress.suites import Job, load_suite
