@@ -67,7 +67,7 @@ def on_files(files: Files, config) -> Files:
     for src_uri, text in pages:
         for match in LINK.finditer(text):
             path = _outside(src_uri, match[2])
-            if path is None:
+            if path is None or path == "README.md":
                 continue
             source = repo / path
             if path.startswith("../") or not source.is_file():
@@ -106,6 +106,9 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
 
     def repoint(m: re.Match) -> str:
         path = _outside(page.file.src_uri, m[2])
-        return m[0] if path is None else m[1] + posixpath.relpath(f"{COPIES}/{path}", here) + m[3]
+        if path is None:
+            return m[0]
+        target = "index.md" if path == "README.md" else f"{COPIES}/{path}"  # the home page is README.md
+        return m[1] + posixpath.relpath(target, here) + m[3]
 
     return separate_lists(LINK.sub(repoint, markdown))

@@ -66,3 +66,14 @@ def test_hook_starts_lists_as_github_does():
     hooks = pytest.importorskip("experiments.mkdocs_hooks")
     text = "A paragraph:\n- one\n  more\n- two\n\n```\nx\n- not a list\n```\n1. first\n"
     assert hooks.separate_lists(text) == "A paragraph:\n\n- one\n  more\n- two\n\n```\nx\n- not a list\n```\n\n1. first\n"
+
+
+def test_hook_points_readme_links_at_the_home_page():
+    hooks = pytest.importorskip("experiments.mkdocs_hooks")
+
+    class Page:
+        class file:
+            src_uri = "cli.md"
+
+    out = hooks.on_page_markdown("[home](../README.md) [png](../experiments/a.png#x)", Page, None, None)
+    assert out == "[home](index.md) [png](_repo/experiments/a.png#x)"
