@@ -14,7 +14,8 @@ from mpf.configio import ConfigError, MissingExtra
 
 EXIT_BAD_INPUT = 2
 EXTRA_OF = {"mujoco": "sim", "gymnasium": "sim", "trimesh": "sim", "optuna": "tune", "torch": "torch",
-            "onnx": "train", "distributed": "cluster", "dask": "cluster", "psycopg": "cluster"}
+            "onnx": "train", "distributed": "cluster", "dask": "cluster", "psycopg": "cluster",
+            "foxglove": "view"}
 """The optional extra (pyproject.toml) that installs each top-level module."""
 
 BUILTIN_COMMANDS = ("evaluate", "replay", "robot")

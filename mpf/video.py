@@ -10,6 +10,7 @@ import cv2
 import numpy as np
 
 from mpf.pipeline import PipelineOutput
+from mpf.tracker.track import Track
 
 
 class Mp4Writer:
@@ -50,17 +51,27 @@ def draw_text(image: np.ndarray, lines: list[str], origin=(6, 16)) -> None:
         y += 16
 
 
-def draw_pipeline(image: np.ndarray, out: PipelineOutput) -> None:
-    """The confirmed tracks seen in the frame (grey, ``#id score``) and the target
-    (white, ``TARGET #id score``), in place."""
+def seen_tracks(out: PipelineOutput) -> list[tuple[Track, str, bool]]:
+    """The confirmed tracks seen in the frame, each with its label (``#id score``, the
+    Re-ID classifier's score; ``TARGET #id score`` for the target) and whether it is the target."""
     scores = out.reid.scores if out.reid is not None else {}
     target_id = out.target.track_id if out.target is not None else None
+    seen = []
     for track in out.tracks:
         if not track.confirmed or track.detection_index is None:
             continue
         score = scores.get(track.id)
         label = f"#{track.id}" + (f" {score:.2f}" if score is not None else "")
-        if track.id == target_id:
-            draw_box(image, track.box, (255, 255, 255), "TARGET " + label, thickness=3)
+        target = track.id == target_id
+        seen.append((track, "TARGET " + label if target else label, target))
+    return seen
+
+
+def draw_pipeline(image: np.ndarray, out: PipelineOutput) -> None:
+    """The confirmed tracks seen in the frame (grey, ``#id score``) and the target
+    (white, ``TARGET #id score``), in place."""
+    for track, label, target in seen_tracks(out):
+        if target:
+            draw_box(image, track.box, (255, 255, 255), label, thickness=3)
         else:
             draw_box(image, track.box, (160, 160, 160), label, thickness=1)

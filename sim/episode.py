@@ -28,7 +28,7 @@ from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
 from sim.observers import FollowScoring, GroundTruthLog, PipelineLog, Progress, SafetyScoring, VideoOverlay
 from sim.pipeline_eval import PipelineMetrics, StageTiming
 from sim.plot import RunPlot
-from sim.runner import Episode, no_detections
+from sim.runner import Episode, Observer, no_detections
 from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.world import World
 
@@ -87,11 +87,13 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
                 video: bool = False, overwrite: bool = False, progress: bool = True,
                 pipeline: PipelineConfig | None = None, pipeline_name: str | None = None,
                 scenario_overlay: dict | None = None, overlay_name: str = "overlay",
-                robot_config: RobotNodeConfig = RobotNodeConfig()) -> EpisodeSummary:
+                robot_config: RobotNodeConfig = RobotNodeConfig(),
+                watch: Callable[[World], Observer] | None = None) -> EpisodeSummary:
     """Run the oracle follower, or ``pipeline`` when given, on a scenario (with
     ``scenario_overlay`` merged in, e.g. a fault) through the follow loop of the robot
     node configured by ``robot_config`` (its tick rate and safety limits); returns what
-    metrics.json and timing.json hold. All validation happens before ``out`` is touched."""
+    metrics.json and timing.json hold. All validation happens before ``out`` is touched.
+    ``watch`` makes one more observer from the world (the live view, ``sim.view.live``)."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed, scenario_overlay, overlay_name)
     metrics = FollowMetrics(follow_distance=scenario.follow.distance, names=tuple(world.names))
     half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
@@ -108,6 +110,8 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     if video:
         observers.append(VideoOverlay(world, out / "video.mp4"))
     observers.append(RunPlot(out, world, metrics.contacts, pipeline is not None, scenario.detector.min_visible_fraction))
+    if watch is not None:
+        observers.append(watch(world))
     start = time.perf_counter()
     episode.run(observers + [Progress(world, duration, progress)])
     wall = time.perf_counter() - start

@@ -27,6 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--video", action="store_true", help="also write video.mp4")
     parser.add_argument("--overwrite", action="store_true", help="replace a previous run in --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--view", nargs="?", const="8765", default=None, metavar="PORT",
+                        help="serve a live Foxglove view on ws://localhost:PORT (default 8765; [view] extra)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -37,6 +39,9 @@ def run(args: argparse.Namespace) -> int:
     from mpf.variants import load_pipeline_config
     from sim.episode import print_metrics, run_episode
 
+    from sim.view import view_watcher
+
+    watch = view_watcher(args.view)
     out = Path(args.out)
     variant = args.pipeline or "WIDTH_GRR"
     pipeline = None
@@ -44,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
         pipeline = load_pipeline_config(variant, args.config)
     metrics, timing = run_episode(args.scenario, out, args.seconds, args.seed, args.video, args.overwrite,
                                   progress=not args.quiet, pipeline=pipeline,
-                                  pipeline_name=variant if pipeline is not None else None)
+                                  pipeline_name=variant if pipeline is not None else None, watch=watch)
     print_metrics({**metrics, **timing})
     written = ["metrics.json", "timing.json", "groundtruth.csv"] + (
         ["frames.csv", "timing.csv"] if pipeline else []) + (["video.mp4"] if args.video else []) + ["plot.png"]

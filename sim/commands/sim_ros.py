@@ -26,6 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="hold sim time at 0 until a node publishes /cmd_vel and subscribes "
                              "to the image, at most S wall seconds (default 0: start at once)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--view", nargs="?", const="8765", default=None, metavar="PORT",
+                        help="serve a live Foxglove view on ws://localhost:PORT (default 8765; [view] extra)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,6 +35,9 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.fast and not (math.isfinite(args.rate) and args.rate > 0):
         raise ConfigError("--rate", "", f"{args.rate!r} is not allowed; need a positive number")
+    from sim.view import view_watcher
+
+    watch = view_watcher(args.view)
     from mpf.backends.ros.master import require_master
 
     require_master("mpf sim-ros")
@@ -40,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
 
     s, timing = run_sim_ros(args.scenario, Path(args.out) if args.out else None, args.seconds, args.seed,
                             None if args.fast else args.rate, args.compressed, args.wait_for_robot,
-                            args.overwrite, progress=not args.quiet)
+                            args.overwrite, progress=not args.quiet, watch=watch)
     print(f"mpf_sim: {s['sim_seconds']} sim s in {timing['wall_seconds']} s ({timing['real_time_factor']}x real time), "
           f"{s['frames_published']} frames published, {s['commands_received']} commands received, "
           f"target_correct_ratio {s['target_correct_ratio']}, collisions {s['collisions']}")

@@ -23,6 +23,7 @@ import threading
 import time
 from collections import deque
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import rospy
@@ -254,11 +255,12 @@ class FollowerScoring(Observer):
 
 def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = None, seed: int = 0,
                 rate: float | None = 1.0, compressed: bool = False, wait_for_robot: float = 0.0,
-                overwrite: bool = False, progress: bool = True) -> EpisodeSummary:
+                overwrite: bool = False, progress: bool = True,
+                watch: Callable[[World], Observer] | None = None) -> EpisodeSummary:
     """Run the scenario as a ROS node until its end (or SIGINT/SIGTERM); ``rate`` None
     runs as fast as possible. With ``out``, writes groundtruth.csv, commands.csv,
     metrics.json and timing.json (the wall-clock figures) there. Returns what the two
-    summaries hold."""
+    summaries hold. ``watch`` makes one more observer from the world (the live view)."""
     scenario, source, duration, world = prepare_world(scenario_name, seconds, seed)
     if out is not None:
         prepare_output(out, overwrite, OUT_FILES)
@@ -280,6 +282,8 @@ def run_sim_ros(scenario_name: str, out: Path | None, seconds: float | None = No
     observers = [FollowScoring(metrics, world.target_index)]
     if out is not None:
         observers.append(GroundTruthLog(out / "groundtruth.csv", world.names))
+    if watch is not None:
+        observers.append(watch(world))
     start = time.perf_counter()
     episode.run(observers + [bridge, follower, Progress(world, duration, progress)],
                 stop=lambda: stop.is_set() or rospy.is_shutdown())
