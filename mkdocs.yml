@@ -53,6 +53,7 @@ nav:
       - The paper's results in simulation: paper_results.md
   - Using it:
       - Bags and open-loop evaluation: bags.md
+      - Live view in Foxglove: view.md
       - ROS 1: ros.md
       - Gymnasium: gym.md
       - Tuning: tuning.md

@@ -39,6 +39,7 @@ from sim.gym.reward import RewardConfig, StepOutcome, distance_error, reward_ter
 from sim.kinematic import KinematicWorld
 from sim.kinematic.visibility import TargetVisibility
 from sim.scenario import builtin_names, load_scenario, resolve_scenario
+from sim.view import DEFAULT_PORT
 from sim.world import World
 
 LOST_LIMIT = 5.0
@@ -69,7 +70,9 @@ class PersonFollowingEnv(gym.Env):
 
     scenario : built-in scenario name (sim.scenario.builtin_names()) or a YAML path.
     obs_mode : "image", "pipeline" or "state" (spaces: sim.gym.observations).
-    render_mode : None or "rgb_array" (the camera image).
+    render_mode : None, "rgb_array" (the camera image) or "human": a live Foxglove view on
+        ws://localhost:``view_port`` (sim.view.live; the ``[view]`` extra; image and
+        pipeline modes), served from the first reset until ``close``.
     normalized_actions : actions in [-1, 1]^2 scaled to the robot's limits max_v, max_w;
         otherwise the action box is [-max_v, max_v] x [-max_w, max_w]. Actions are clipped
         to the box. Before the scenario's ``follow.start_after`` every command is zero.
@@ -86,13 +89,14 @@ class PersonFollowingEnv(gym.Env):
     ``lost_limit``; truncated: less than one frame interval of ``duration`` remains.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 15}
 
     def __init__(self, scenario: str = "default", obs_mode: str = "state", render_mode: str | None = None,
                  normalized_actions: bool = False, lost_limit: float = LOST_LIMIT,
                  duration: float | None = None, noise: StateNoise | None = None,
                  reward: RewardConfig | None = None, pipeline: str | PipelineConfig = "WIDTH_GRR",
-                 physics: str | None = None, robot: RobotNodeConfig = RobotNodeConfig()):
+                 physics: str | None = None, robot: RobotNodeConfig = RobotNodeConfig(),
+                 view_port: int = DEFAULT_PORT):
         if obs_mode not in OBS_MODES:
             raise error.UnsupportedMode(f"obs_mode {obs_mode!r} is not allowed; allowed: {', '.join(OBS_MODES)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -105,6 +109,9 @@ class PersonFollowingEnv(gym.Env):
         if physics == "kinematic" and (obs_mode != "state" or render_mode is not None):
             raise error.Error(f"physics 'kinematic' renders nothing: it needs obs_mode 'state' and no "
                               f"render_mode (got {obs_mode!r}, {render_mode!r}); use physics 'mujoco'")
+        if render_mode == "human" and obs_mode == "state":
+            raise error.Error("render_mode 'human' serves the delivered frames: it needs obs_mode 'image' or "
+                              "'pipeline'")
         self.physics = physics
         if scenario not in builtin_names() and not Path(scenario).is_file():
             raise error.Error(f"scenario {scenario!r} is not allowed; allowed: {', '.join(builtin_names())}, "
@@ -136,6 +143,7 @@ class PersonFollowingEnv(gym.Env):
         self.world: World | KinematicWorld | None = None
         self._clock: SimRobot | FrameClock | None = None
         self._renderer: Renderer | None = None
+        self._view_port, self._view_server, self._view = view_port, None, None
 
     # ---- Gymnasium API ----
 
@@ -161,6 +169,8 @@ class PersonFollowingEnv(gym.Env):
                 piped, detect = sim_follow_loop(world, episode_seed, self._pipeline, self._robot)
                 follower = ActionFollower(piped.follower)
             self._loop = loop = FollowLoop(follower, self._robot.safety)
+            if self.render_mode == "human":
+                self._view = self._live_view(world)
             self._events = closed_loop(self._clock, loop, detect, scenario.follow.start_after)
         self._reid_state = ReidState.INITIAL
         self._touched = [False, False]
@@ -207,7 +217,10 @@ class PersonFollowingEnv(gym.Env):
 
     def render(self):
         """The camera image (H, W, 3) uint8: the latest delivered frame, or in state mode
-        a frame rendered now (no effects); None without render_mode."""
+        a frame rendered now (no effects); None without render_mode and in "human" mode
+        (its view is served as the episode runs)."""
+        if self.render_mode == "human":
+            return None
         if self.render_mode is None:
             gym.logger.warn("render() needs render_mode='rgb_array' at construction")
             return None
@@ -223,8 +236,11 @@ class PersonFollowingEnv(gym.Env):
         return self._renderer.render_rgb(world.data)
 
     def close(self) -> None:
-        """Release the renderers; safe to call twice."""
+        """Release the renderers and stop the live view's server; safe to call twice."""
         self._close_episode()
+        if self._view_server is not None:
+            self._view_server.stop()
+            self._view_server = None
         super().close()
 
     # ---- internals ----
@@ -234,7 +250,15 @@ class PersonFollowingEnv(gym.Env):
             self._clock.close()
         if self._renderer is not None:
             self._renderer.close()
-        self._clock, self._renderer = None, None
+        self._clock, self._renderer, self._view = None, None, None
+
+    def _live_view(self, world: World):
+        """The episode's live view on the env's server (started at the first reset)."""
+        from sim.view.live import LiveView, ViewServer
+
+        if self._view_server is None:
+            self._view_server = ViewServer(self._view_port)
+        return LiveView(world, self._view_server)
 
     def _command(self, action) -> Command:
         """The action clipped to the action box (as np.clip: NaN stays NaN), scaled when normalized."""
@@ -252,6 +276,8 @@ class PersonFollowingEnv(gym.Env):
         people, obstacle = world.touching()
         self._touched[0] |= bool(people)
         self._touched[1] |= obstacle
+        if self._view is not None:
+            self._view.on_step(world, self._clock.last_sent)
 
     def _next_frame(self) -> bool:
         """Advance to the next frame; updates what the frame shows. False at the end."""
@@ -265,6 +291,8 @@ class PersonFollowingEnv(gym.Env):
         if delivery is None:
             return False
         frame, capture = delivery
+        if self._view is not None:
+            self._view.on_frame(delivery, self._clock.last_sent, output)
         self._image, self._seq = frame.image, frame.seq
         self._visible = capture.truth.views[world.target_index].box is not None
         if output is not None:

@@ -108,3 +108,29 @@ def test_without_the_extra_the_error_names_it(tmp_path, capsys, monkeypatch):
     assert main(["run", "--view", "--out", str(tmp_path / "run")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "[view]" in err
+
+
+def test_the_gym_env_in_human_mode_serves_every_channel():
+    import threading
+
+    from sim.gym.env import PersonFollowingEnv
+
+    env = PersonFollowingEnv("default", obs_mode="pipeline", render_mode="human", view_port=0)
+    try:
+        env.reset(seed=0)
+        port = env._view_server.port
+        counts: list[dict[str, int]] = []
+        client = threading.Thread(target=lambda: counts.append(receive_every_channel(f"ws://localhost:{port}", 60)))
+        client.start()
+        steps = 0
+        while client.is_alive() and steps < 600:
+            _, _, terminated, truncated, _ = env.step(env.action_space.sample() * 0)
+            steps += 1
+            if terminated or truncated:
+                env.reset(seed=steps)
+        client.join()
+        assert env.render() is None
+    finally:
+        env.close()
+    assert sorted(counts[0]) == sorted(TOPICS) and all(n > 0 for n in counts[0].values()), counts
+    ViewServer(port).stop()  # close freed the port
