@@ -131,7 +131,8 @@ class PersonFollowingEnv(gym.Env):
         self._pipeline = None
         if obs_mode == "pipeline":
             self._pipeline = variant_config(pipeline) if isinstance(pipeline, str) else pipeline
-        self.metadata = {**self.metadata, "render_fps": cam.fps}
+        modes = [m for m in self.metadata["render_modes"] if obs_mode != "state" or m != "human"]
+        self.metadata = {**self.metadata, "render_modes": modes, "render_fps": cam.fps}
         self._frame_dt, self._latency = 1.0 / cam.fps, cam.latency
         limits = self._scenario.robot.limits
         self._limits = (float(limits.max_v), float(limits.max_w))
