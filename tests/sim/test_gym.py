@@ -60,7 +60,10 @@ def same(a, b) -> bool:
 @pytest.mark.parametrize("obs_mode", ["state", "image", "pipeline"])
 def test_check_env_passes_in_every_obs_mode(walk_scene, obs_mode):
     kwargs = {"pipeline": cheap_pipeline()} if obs_mode == "pipeline" else {}
-    env = gym.make(ID, scenario=walk_scene, obs_mode=obs_mode, render_mode="rgb_array", duration=1.0, **kwargs)
+    # view_port 0: check_env re-makes the env in "human" mode, whose live view then takes a free
+    # port (two test workers must not both bind the default 8765)
+    env = gym.make(ID, scenario=walk_scene, obs_mode=obs_mode, render_mode="rgb_array", duration=1.0,
+                   view_port=0, **kwargs)
     assert env.unwrapped.physics == "mujoco"
     check_env(env.unwrapped)
     obs, _ = env.reset(seed=0)
