@@ -101,22 +101,23 @@ def test_mpf_robot_launch_applies_the_namespace_remaps_and_the_config_parameter(
     node = "/r1/follower"
     proc = roslaunch(launch_env, tmp_path / "launch.log", "mpf_robot.launch", "ns:=r1", "name:=follower",
                      "cmd_vel:=base/cmd_vel", "params:={detections_topic: people, mount_from_tf: false}")
+    subscribed = ("/r1/camera/color/image_raw", "/r1/camera/color/camera_info", "/r1/odometry/filtered",
+                  "/r1/e_stop", "/r1/mpf/pause", "/r1/people")  # people: ~config's detections_topic
+    published = ("/r1/base/cmd_vel", "/r1/mpf/target", "/r1/mpf/reid_state")
     try:
         deadline = time.monotonic() + NODE_UP_TIMEOUT
-        while True:
+        while True:  # the node registers its topics one by one: wait for all of them
             try:
                 pubs, subs = _graph(launch_env)
             except OSError:  # the master is not up yet
                 pubs, subs = {}, {}
-            if node in pubs.get("/r1/base/cmd_vel", ()):
+            missing = ([t for t in subscribed if node not in subs.get(t, ())]
+                       + [t for t in published if node not in pubs.get(t, ())])
+            if not missing:
                 break
-            assert proc.poll() is None and time.monotonic() < deadline, (tmp_path / "launch.log").read_text()[-3000:]
+            assert proc.poll() is None and time.monotonic() < deadline, \
+                (missing, (tmp_path / "launch.log").read_text()[-3000:])
             time.sleep(0.5)
-        for topic in ("/r1/camera/color/image_raw", "/r1/camera/color/camera_info", "/r1/odometry/filtered",
-                      "/r1/e_stop", "/r1/mpf/pause", "/r1/people"):  # people: ~config's detections_topic
-            assert node in subs.get(topic, ()), (topic, subs)
-        for topic in ("/r1/mpf/target", "/r1/mpf/reid_state"):
-            assert node in pubs.get(topic, ()), (topic, pubs)
         assert node not in subs.get("/tf_static", ())  # ~config's mount_from_tf: false
     finally:
         stop(proc)
