@@ -3,6 +3,9 @@
 
 Figures are medians of repeated measurements in one run; the real-time factor is
 measured in child processes pinned to one core (1 render thread) and to two cores.
+Machines differ about 3x, so each loop's wall time per frame is also given as a multiple
+of the bare RGB render of the same camera measured in the same run (the floor of a
+camera simulator). Both functions return their figures (JSON-able) as well.
 """
 from __future__ import annotations
 
@@ -64,9 +67,17 @@ def pinned_episode(scenario: str, seconds: float, cores: list[int],
                 json.loads((Path(out) / "timing.json").read_text()), rows)
 
 
-def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds: float) -> None:
-    """Print the per-stage ms/frame of pipeline ``variant`` (with the ``config`` file, if
-    any) in a closed-loop episode of ``seconds`` sim seconds on one core."""
+def loop_figures(metrics: dict, timing: dict, rgb_ms: float) -> dict:
+    """Wall ms per captured frame of an episode and that as a multiple of ``rgb_ms``."""
+    ms = 1000.0 * timing["wall_seconds"] / max(metrics["frames"], 1)
+    return {"ms_per_frame": round(ms, 2), "x_rgb": round(ms / rgb_ms, 2),
+            "real_time_factor": timing["real_time_factor"]}
+
+
+def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds: float) -> dict:
+    """Print and return the per-stage ms/frame of pipeline ``variant`` (with the ``config``
+    file, if any) in a closed-loop episode of ``seconds`` sim seconds on one core, and
+    the loop's wall time per frame against the RGB render."""
     extra = ("--pipeline", variant) + (("--config", config) if config else ())
     m, timing, rows = pinned_episode(scenario_name, seconds, [0], extra)
     people = len(load_scenario(scenario_name)[0].people)
@@ -83,14 +94,21 @@ def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds
           f"target_correct_ratio {m['target_correct_ratio']}")
     scenario, source = load_scenario(scenario_name)
     rgb, _ = render_ms(World(resolve_scenario(scenario, 0), source, 0))
-    features = np.median(totals[:, STAGES.index("features")])
+    features = float(np.median(totals[:, STAGES.index("features")]))
     print(f"  features / RGB render (median of 40, this process): {features:.2f} / {rgb:.2f} ms "
           f"= {features / rgb:.2f}x")
+    loop = loop_figures(m, timing, rgb)
+    print(f"  closed loop, 1 core: {loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render")
+    return {"scenario": scenario_name, "variant": variant, "config": config, "frames": len(rows),
+            "rgb_render_ms": round(rgb, 2),
+            "stage_ms_median": {s: round(float(np.median(totals[:, i])), 3) for i, s in enumerate(STAGES)},
+            "features_x_rgb": round(features / rgb, 3), "loop_1_core": loop}
 
 
-def bench_sim(scenario_name: str, seconds: float) -> None:
-    """Print the physics rate, the render cost and the real-time factor of oracle episodes
-    of ``seconds`` sim seconds pinned to one and to two cores."""
+def bench_sim(scenario_name: str, seconds: float) -> dict:
+    """Print and return the physics rate, the render cost and the real-time factor and
+    wall time per frame (also as a multiple of the RGB render) of oracle episodes of
+    ``seconds`` sim seconds pinned to one and to two cores."""
     scenario, source = load_scenario(scenario_name)
     world = World(resolve_scenario(scenario, 0), source, 0)
     cam = scenario.camera
@@ -101,8 +119,15 @@ def bench_sim(scenario_name: str, seconds: float) -> None:
           f"{np.median(rates) * world.model.opt.timestep:.0f}x real time without rendering)")
     rgb, seg = render_ms(world)
     print(f"render: RGB {rgb:.1f} ms/frame, segmentation {seg:.1f} ms/frame (median of 40)")
-    for label, cores in (("1 thread, 1 core ", [0]), ("2 threads, 2 cores", [0, 1])):
+    figures = {"scenario": scenario_name, "people": len(scenario.people),
+               "physics_steps_per_s": round(float(np.median(rates))), "rgb_render_ms": round(rgb, 2),
+               "segmentation_render_ms": round(seg, 2)}
+    runs = (("oracle_1_core", "1 thread, 1 core ", [0]), ("oracle_2_cores", "2 threads, 2 cores", [0, 1]))
+    for key, label, cores in runs:
         m, timing, _ = pinned_episode(scenario_name, seconds, cores)
         parts = ", ".join(f"{k} {v:.1f}" for k, v in timing["sim_ms_per_frame"].items())
+        loop = figures[key] = loop_figures(m, timing, rgb)
         print(f"oracle episode, {label}: real-time factor {timing['real_time_factor']:.2f} "
-              f"({m['sim_seconds']:.0f} sim s in {timing['wall_seconds']:.1f} s; ms/frame: {parts})")
+              f"({m['sim_seconds']:.0f} sim s in {timing['wall_seconds']:.1f} s; ms/frame: {parts}); "
+              f"{loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render")
+    return figures

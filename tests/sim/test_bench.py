@@ -1,0 +1,24 @@
+"""`mpf bench`: both benchmarks in one run, each loop's time per frame against the RGB render."""
+import json
+
+from mpf.cli import main
+
+
+def test_bench_without_argument_runs_both_and_writes_the_ratios(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--seconds", "0.5", "--json", str(out)]) == 0
+    figures = json.loads(out.read_text())
+    assert set(figures) == {"sim", "pipeline"}
+    sim, pipeline = figures["sim"], figures["pipeline"]
+    assert sim["rgb_render_ms"] > 0 and pipeline["rgb_render_ms"] > 0
+    loops = [(sim["oracle_1_core"], sim), (sim["oracle_2_cores"], sim), (pipeline["loop_1_core"], pipeline)]
+    for loop, run in loops:
+        assert loop["x_rgb"] > 1.0  # a loop renders at least the RGB frame
+        assert abs(loop["ms_per_frame"] / run["rgb_render_ms"] - loop["x_rgb"]) < 0.01
+    assert set(pipeline["stage_ms_median"]) == {"detect", "features", "track", "reid", "control"}
+    assert "x the RGB render" in capsys.readouterr().out
+
+
+def test_bench_rejects_a_non_positive_duration(capsys):
+    assert main(["bench", "sim", "--seconds", "0"]) == 2
+    assert "--seconds: 0.0 must be > 0" in capsys.readouterr().err
