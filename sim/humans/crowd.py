@@ -21,7 +21,7 @@ import math
 from sim.humans import orca, social_force
 from sim.humans.build import collision_radius
 from sim.humans.config import PersonConfig
-from sim.humans.motion import YAW_RATE, MotionModel, MotionState, planar_state
+from sim.humans.motion import YAW_RATE, MotionModel, MotionState, PlanarMotion
 from sim.humans.walls import NearWalls, obstacle_shapes
 
 CATCH_UP = 0.5
@@ -39,7 +39,7 @@ every 50 Hz tick made the kinematic state mode 4x slower on crowd_react; at 0.1 
 ran at 0.6x the speed of the same scene without react, at 0.25 s at 0.8x."""
 
 
-class SteeredMotion:
+class SteeredMotion(PlanarMotion):
     """A reacting person: her ``script`` and her steered planar state (same accessors as
     MotionModel: ``position``, ``velocity``, ``state``); ``walls`` the obstacles she sees."""
 
@@ -51,19 +51,8 @@ class SteeredMotion:
         self._heading, self._turning = self._yaw, 0.0  # she turns toward heading (rad) for turning (s)
         self._state: MotionState | None = None
 
-    @property
-    def position(self) -> tuple[float, float]:
-        return self._x, self._y
-
-    @property
-    def velocity(self) -> tuple[float, float]:
-        return self._vx, self._vy
-
-    @property
-    def state(self) -> MotionState:
-        if self._state is None:
-            self._state = planar_state(self._x, self._y, self._turned(), self._vx, self._vy)
-        return self._state
+    def _heading_now(self) -> float:
+        return self._turned()
 
     def _turned(self) -> float:
         """Her yaw (rad): turned toward the heading at YAW_RATE since her last choice."""

@@ -59,7 +59,34 @@ _WALK_TO, _APPROACH, _TURN, _WAIT = range(4)
 """Step kinds (walks first: kind <= _APPROACH walks)."""
 
 
-class MotionModel:
+class PlanarMotion:
+    """The accessors of a person's planar motion from its fields ``_x, _y`` (m), ``_vx,
+    _vy`` (m/s) and the heading ``_heading_now()`` (rad); ``state`` is built on demand and
+    kept until a subclass clears ``_state``."""
+
+    _state: MotionState | None
+
+    def _heading_now(self) -> float:
+        raise NotImplementedError
+
+    @property
+    def state(self) -> MotionState:
+        if self._state is None:
+            self._state = planar_state(self._x, self._y, self._heading_now(), self._vx, self._vy)
+        return self._state
+
+    @property
+    def position(self) -> tuple[float, float]:
+        """(x, y) world position (m), as in ``state``."""
+        return self._x, self._y
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """(vx, vy) world velocity (m/s), as in ``state``."""
+        return self._vx, self._vy
+
+
+class MotionModel(PlanarMotion):
     """Deterministic integrator of a resolved ``PersonConfig``'s path and speed events.
 
     Scalar floats and per-step tables (no numpy, no isinstance, no allocation in the
@@ -105,21 +132,8 @@ class MotionModel:
         """Index of the current path step, None once the path is finished."""
         return self._index
 
-    @property
-    def state(self) -> MotionState:
-        if self._state is None:
-            self._state = planar_state(self._x, self._y, self._yaw, self._vx, self._vy)
-        return self._state
-
-    @property
-    def position(self) -> tuple[float, float]:
-        """(x, y) world position (m), as in ``state``."""
-        return self._x, self._y
-
-    @property
-    def velocity(self) -> tuple[float, float]:
-        """(vx, vy) world velocity (m/s), as in ``state``."""
-        return self._vx, self._vy
+    def _heading_now(self) -> float:
+        return self._yaw
 
     def advance(self, t: float, robot_xy) -> MotionState:
         """Integrate up to episode time ``t`` (s, non-decreasing) with the robot at
