@@ -80,9 +80,9 @@ def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds
     the loop's wall time per frame against the RGB render."""
     extra = ("--pipeline", variant) + (("--config", config) if config else ())
     m, timing, rows = pinned_episode(scenario_name, seconds, [0], extra)
-    people = len(load_scenario(scenario_name)[0].people)
+    scenario, source = load_scenario(scenario_name)
     print(f"pipeline {variant}{' + ' + config if config else ''} on {scenario_name} "
-          f"({people} people, 640x360), one core, torch and render threads 1, {len(rows)} frames:")
+          f"({len(scenario.people)} people, 640x360), one core, torch and render threads 1, {len(rows)} frames:")
     stages = [f"ms_{s}" for s in STAGES]
     totals = np.array([[float(r[c]) for c in stages] for r in rows if r["ms_detect"]])
     for i, stage in enumerate(STAGES):
@@ -92,7 +92,6 @@ def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds
           f"   (target <= 15 ms)")
     print(f"  episode real-time factor {timing['real_time_factor']:.2f}, "
           f"target_correct_ratio {m['target_correct_ratio']}")
-    scenario, source = load_scenario(scenario_name)
     rgb, _ = render_ms(World(resolve_scenario(scenario, 0), source, 0))
     features = float(np.median(totals[:, STAGES.index("features")]))
     print(f"  features / RGB render (median of 40, this process): {features:.2f} / {rgb:.2f} ms "
