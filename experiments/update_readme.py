@@ -39,8 +39,9 @@ def render(text: str) -> str:
 def update() -> None:
     for page in PAGES:
         text = page.read_text()
-        if render(text) != text:
-            write_text_atomic(page, render(text))
+        rendered = render(text)
+        if rendered != text:
+            write_text_atomic(page, rendered)
 
 
 if __name__ == "__main__":
