@@ -55,7 +55,13 @@ class WidthObservationConfig:
     center_px_std: float = field(default=3.0, metadata=dict(
         doc="std of the box centre column (range noise)", unit="px", range=(0.0, None)))
     width_rel_std: float = field(default=0.05, metadata=dict(
-        doc="relative std of people's true width around real_width (range noise)",
+        doc="relative std of people's true width around real_width (range noise); on the "
+            "near side when far_rel_std differs", range=(0.0, 1.0)))
+    far_rel_std: float = field(default=0.05, metadata=dict(
+        doc="the same on the far side, used when a box reads her farther than the track "
+            "predicts (a body side-on, a legs-only view, partial occlusion make boxes narrower, "
+            "not wider); the simulator's people measure 0.16 near and 0.33 far "
+            "(experiments/width_range_error.py; docs/pipeline.md has what those values do)",
         range=(0.0, 1.0)))
     constant_var: float = field(default=0.5, metadata=dict(
         doc="variance per axis for noise = constant (reference code: 0.5)", unit="m^2",
@@ -88,14 +94,23 @@ class GroundMeasurement:
     """A processed measurement: person ground position in odom with its covariance.
 
     position : (2,) m, odom frame.  cov : (2, 2) m^2, odom frame.
+    origin : (2,) camera centre in odom (m), or None.  far_cov : (2, 2) m^2, the
+    covariance when a track predicts her nearer ``origin`` than ``position`` (a box
+    width reads far more often than near), or None: ``cov`` always.
     """
 
     position: np.ndarray
     cov: np.ndarray
+    origin: np.ndarray | None = None
+    far_cov: np.ndarray | None = None
 
     def at(self, predicted: np.ndarray | None) -> "GroundMeasurement":
-        """The measurement to fuse given a track's (2,) predicted position: itself."""
-        return self
+        """The measurement to fuse given a track's (2,) predicted position (None: a new
+        track): ``cov``, or ``far_cov`` when the prediction is the nearer of the two."""
+        if predicted is None or self.far_cov is None or \
+                np.hypot(*(predicted - self.origin)) >= np.hypot(*(self.position - self.origin)):
+            return GroundMeasurement(self.position, self.cov)
+        return GroundMeasurement(self.position, self.far_cov)
 
 
 @dataclass(frozen=True)
@@ -178,12 +193,14 @@ def camera_point(box: np.ndarray, camera: CameraModel,
     return rng * math.sin(bearing), rng * math.cos(bearing)
 
 
-def range_cov(x: float, z: float, camera: CameraModel,
-              cfg: WidthObservationConfig) -> np.ndarray:
-    """(2, 2) ``noise = "range"`` covariance (m^2) of the optical-frame (x, z) point."""
+def range_cov(x: float, z: float, camera: CameraModel, cfg: WidthObservationConfig,
+              rel_std: float | None = None) -> np.ndarray:
+    """(2, 2) ``noise = "range"`` covariance (m^2) of the optical-frame (x, z) point, with
+    ``rel_std`` (default ``cfg.width_rel_std``) the relative range std of the width."""
     fx = camera.intrinsics.fx
     d = math.hypot(x, z)
-    radial = (d * d * cfg.width_px_std / (fx * cfg.real_width)) ** 2 + (d * cfg.width_rel_std) ** 2
+    rel = cfg.width_rel_std if rel_std is None else rel_std
+    radial = (d * d * cfg.width_px_std / (fx * cfg.real_width)) ** 2 + (d * rel) ** 2
     tangential = (d * cfg.center_px_std / fx) ** 2
     # the line of sight is the unit vector (x, z) / d; its normal in the x-z plane is (z, -x) / d
     axes = np.array([[x, z], [z, -x]]).T / d
@@ -207,13 +224,15 @@ def measure_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
     k = camera.intrinsics
     optical = np.array([x, z * (v_c - k.cy) / k.fy, z])
     base_xy = camera.optical_to_base(optical)[0, :2]
-    if cfg.noise == "constant":
-        cov_base = np.eye(2) * cfg.constant_var
-    else:
-        m = _optical_xz_to_base_xy(camera)
-        cov_base = m @ range_cov(x, z, camera, cfg) @ m.T
     rot = rotation2d(pose.yaw)
-    return GroundMeasurement(base_to_odom(base_xy, pose)[0], rot @ cov_base @ rot.T)
+    position = base_to_odom(base_xy, pose)[0]
+    if cfg.noise == "constant":
+        return GroundMeasurement(position, np.eye(2) * cfg.constant_var)
+    to_odom = rot @ _optical_xz_to_base_xy(camera)
+    near, far = (to_odom @ range_cov(x, z, camera, cfg, rel) @ to_odom.T
+                 for rel in (cfg.width_rel_std, cfg.far_rel_std))
+    origin = base_to_odom(camera.mount.translation()[None, :2], pose)[0]
+    return GroundMeasurement(position, near, origin, far)
 
 
 def measure_detection_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,

@@ -97,6 +97,23 @@ def test_range_noise_grows_with_distance_and_lies_along_the_line_of_sight():
     assert evals[1] > 10 * evals[0]
 
 
+def test_a_box_reading_farther_than_the_prediction_gets_the_far_side_noise():
+    cfg = WidthObservationConfig(width_rel_std=0.16, far_rel_std=0.33)
+    k = CAM.intrinsics
+    pose = Pose2D(0.0, 0.0, 0.0)
+    m = measure_box(np.array([k.cx - 60, 0, k.cx + 60, 300]), CAM, pose, cfg)
+    reading = float(np.hypot(*(m.position - m.origin)))
+    nearer, farther = m.origin + np.array([reading - 0.3, 0.0]), m.origin + np.array([reading + 0.3, 0.0])
+    np.testing.assert_allclose(m.at(nearer).cov, m.far_cov)
+    np.testing.assert_allclose(m.at(farther).cov, m.cov)
+    np.testing.assert_allclose(m.at(None).cov, m.cov)  # a new track starts on the near-side noise
+    # straight ahead, the range variance is the (x, x) entry: the far side's is larger
+    assert m.far_cov[0, 0] > 3 * m.cov[0, 0]
+    np.testing.assert_allclose(m.far_cov[1, 1], m.cov[1, 1])  # the bearing noise is the same
+    same = measure_box(np.array([k.cx - 60, 0, k.cx + 60, 300]), CAM, pose, WidthObservationConfig())
+    np.testing.assert_allclose(same.at(nearer).cov, same.cov)  # defaults: symmetric, as before
+
+
 def test_process_noise_scales_with_dt_unless_per_step():
     cfg = kalman.MotionConfig(accel_density=0.5)
     mean, cov = np.array([0.0, 0.0, 1.0, -0.5]), np.eye(4) * 0.01
