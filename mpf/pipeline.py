@@ -159,7 +159,8 @@ class Pipeline:
             reid = self._reid.step(candidates, frame.camera.intrinsics.height)
         track = live.get(reid.target_id) if reid.target_id is not None else None
         self._steering.target = None if track is None else TargetEstimate(
-            frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score)
+            frame.stamp, track.id, track.position, track.velocity, track.box, reid.target_score,
+            track.last_update)
         return reid
 
     def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:

@@ -87,6 +87,9 @@ class TargetEstimate:
     position, velocity : (2,) odom-frame position (m) and velocity (m/s) at ``stamp``.
     box : (4,) the target track's last box [u_tl, v_tl, u_br, v_br] (px).
     score : the classifier's score of the target (None during initial selection).
+    observed : stamp (s) of the last detection that corrected the target's track (None:
+    ``stamp``); while her track coasts it falls behind ``stamp``, and the controller
+    treats the estimate as that old.
     """
 
     stamp: float
@@ -95,3 +98,4 @@ class TargetEstimate:
     velocity: np.ndarray
     box: np.ndarray
     score: float | None
+    observed: float | None = None

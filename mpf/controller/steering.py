@@ -44,11 +44,14 @@ class Steering:
 
 def target_in_base(target: TargetEstimate | None, now: float, odom: Odometry) -> TargetInBase | None:
     """The target predicted to ``now`` at constant velocity, seen from the robot's
-    current odometry pose (compensates the camera latency and the robot's own motion)."""
+    current odometry pose (compensates the camera latency and the robot's own motion),
+    stamped when she was last observed: the controller stops following a target unseen
+    for longer than its ``stale_after``, however confidently her track coasts."""
     if target is None:
         return None
     pose, age = odom.pose, max(now - target.stamp, 0.0)
     (px, py), (vx, vy) = target.position.tolist(), target.velocity.tolist()
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     dx, dy = px + vx * age - pose.x, py + vy * age - pose.y
-    return TargetInBase(target.stamp, (c * dx + s * dy, c * dy - s * dx), (c * vx + s * vy, c * vy - s * vx))
+    observed = target.stamp if target.observed is None else target.observed
+    return TargetInBase(observed, (c * dx + s * dy, c * dy - s * dx), (c * vx + s * vy, c * vy - s * vx))

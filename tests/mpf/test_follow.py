@@ -129,3 +129,22 @@ def test_the_robots_limits_bound_the_controllers_own_caps():
     assert (ctl.limits.max_v, ctl.limits.max_w, ctl.limits.max_acc_v) == (0.8, 0.5, 0.5)
     cmds = run(ctl, [lambda t: TargetInBase(t, np.array([8.0, 0.0]), np.array([2.0, 0.0]))] * 200)
     assert max(c.v for c in cmds) == pytest.approx(0.8)
+
+
+def test_a_coasting_target_is_followed_only_until_she_was_unseen_for_stale_after():
+    from mpf.controller.steering import Steering
+    from mpf.types import Odometry, Pose2D, TargetEstimate
+
+    steering = Steering(FollowController(FollowConfig(stale_after=0.5)))
+    odom = Odometry(0.0, Pose2D(0.0, 0.0, 0.0), 0.0, 0.0)
+    walking_off = np.array([1.0, 0.0])
+    commands = []
+    for i in range(40):  # 2 s at 20 Hz; she is seen for the first 0.5 s, then her track coasts
+        t = i * 0.05
+        seen = min(t, 0.5)
+        steering.target = TargetEstimate(t, 1, np.array([3.0, 0.0]) + walking_off * t, walking_off,
+                                         np.zeros(4), 0.9, observed=seen)
+        commands.append(steering.command(t, odom).v)
+    assert max(commands[:20]) > 0.3  # followed while seen and for 0.5 s of coasting
+    assert commands[-1] == 0.0  # then stopped, though the track still "walks off" at 1 m/s
+    assert all(b <= a + 1e-12 for a, b in zip(commands[21:], commands[22:]))  # braking only
