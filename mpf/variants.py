@@ -1,7 +1,8 @@
 """Named pipeline variants of the paper and YAML pipeline configs.
 
 WIDTH_GRR (= GRR_SLT_64, the paper's system), GRR_ST_<N>, GRR_SLT_<N>: width-based
-tracking + MobileNetV2 descriptor + ridge regression with the named sample set.
+tracking + the default descriptor (sim_reid, ``mpf.perception.features``) + ridge
+regression with the named sample set.
 WIDTH_CCF (= CCF_64), CCF_<N>: width-based tracking + CCF online boosting with Koide's
 Re-ID logic. HEIGHT_CCF: height-based tracking + CCF (Koide et al.'s system).
 """
