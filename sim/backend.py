@@ -24,7 +24,7 @@ from mpf.types import Command, Frame, Odometry, Pose2D
 from sim.camera import ImageEffects, Renderer
 from sim.detector import FrameTruth
 from sim.faults import DriftedOdometry, blackout_windows, in_blackout
-from sim.groundtruth import CameraPose, PersonView, label_image, person_views
+from sim.groundtruth import CameraPose, PersonView, frame_views, outline, render_regions
 from sim.world import World
 
 
@@ -94,7 +94,7 @@ class SimRobot:
         self._renderer = Renderer(world.model, cam, world.scenario.arena.lighting.shadows)
         self._effects = ImageEffects(cam.effects, cam.intrinsics(), np.random.default_rng([seed, 0xCA3]))
         self.last_sent = Command.zero()
-        self.seconds = {"physics": 0.0, "render": 0.0, "groundtruth": 0.0, "effects": 0.0}
+        self.seconds = {"physics": 0.0, "render": 0.0, "segmentation": 0.0, "groundtruth": 0.0, "effects": 0.0}
         """Wall time (s) spent in each part of the simulation, for profiling."""
 
     @contextmanager
@@ -181,16 +181,20 @@ class SimRobot:
 
     def _capture(self) -> None:
         world = self.world
+        k = world.camera.intrinsics
         with self._timed("render"):
             world.update_people()
             mujoco.mj_kinematics(world.model, world.data)
             mujoco.mj_camlight(world.model, world.data)
-            rgb, geom_ids = self._renderer.render(world.data)
+            rgb = self._renderer.render_rgb(world.data)
         with self._timed("groundtruth"):
-            labels = label_image(geom_ids, world.geom_to_person).astype(np.int16)
             pose = world.camera_pose()
-            views = person_views(labels, [p.convex_parts_world() for p in world.people],
-                                 pose, world.camera.intrinsics)
+            shapes = [outline(p.convex_parts_world(), pose, k) for p in world.people]
+            regions, owner = render_regions(shapes, k)
+        with self._timed("segmentation"):
+            geom_ids = self._renderer.segment(world.data, regions)
+        with self._timed("groundtruth"):
+            labels, views = frame_views(geom_ids, regions, owner, shapes, world.geom_to_person, k)
             truth = FrameTruth(labels, tuple(views), self._keypoints(pose),
                                tuple(v.full_box for v in views))
         pose, v, w = world.robot.ground_truth()

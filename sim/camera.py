@@ -77,22 +77,33 @@ class Renderer:
     """Offscreen RGB and segmentation renders of the robot camera (shadows only when the
     scenario's lighting asks for them; reflections always off).
 
-    ``render(data) -> (rgb (H,W,3) uint8, geom_ids (H,W) int32)``; geom id -1 is
-    background or a non-geom object.
+    The segmentation can be rendered for a rectangle of the image only (the off-axis
+    frustum of that rectangle at the same pixel pitch), so its cost scales with the
+    rectangle's area; the pixels it returns are those of the whole-image render.
     """
 
     def __init__(self, model: mujoco.MjModel, cfg: CameraConfig, shadows: bool = False):
         width, height = cfg.resolution
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+        self._model, self._size = model, (width, height)
         self._rgb = mujoco.Renderer(model, height, width)
-        self._seg = mujoco.Renderer(model, height, width)
-        self._seg.enable_segmentation_rendering()
         self._camera = model.camera(CAMERA_NAME).id
-        for r in (self._rgb, self._seg):
-            r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
-            r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
-            r.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = False
+        self._gl = mujoco.GLContext(width, height)
+        self._gl.make_current()
+        self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
+        self._seg_scene = mujoco.MjvScene(model, maxgeom=self._rgb.scene.maxgeom)
+        self._seg_camera = mujoco.MjvCamera()
+        self._seg_camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._seg_camera.fixedcamid = self._camera
+        self._perturb = mujoco.MjvPerturb()
+        for scene in (self._rgb.scene, self._seg_scene):
+            scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
+            scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+            scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = False
+        self._seg_scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        self._seg_scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
         self._options = mujoco.MjvOption()  # geom groups 0-2 shown, collision group 3 hidden
 
     def render_rgb(self, data: mujoco.MjData) -> np.ndarray:
@@ -102,16 +113,56 @@ class Renderer:
 
     def render_geom_ids(self, data: mujoco.MjData) -> np.ndarray:
         """(H, W) int32 geom id seen at each pixel, -1 for background or non-geoms."""
-        self._seg.update_scene(data, self._camera, self._options)
-        seg = self._seg.render()
-        return np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1).astype(np.int32)
+        width, height = self._size
+        return self.segment(data, [(0, 0, width, height)])[0]
 
-    def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        return self.render_rgb(data), self.render_geom_ids(data)
+    def segment(self, data: mujoco.MjData, regions: list[tuple[int, int, int, int]]) -> list[np.ndarray]:
+        """Per region [u0, v0, u1, v1) (px, inside the image) the (v1 - v0, u1 - u0) int32
+        geom id seen at each of its pixels, -1 for background or non-geoms; one scene
+        update, one render per region."""
+        if not regions:
+            return []
+        width, height = self._size
+        scene = self._seg_scene
+        self._gl.make_current()
+        mujoco.mjv_updateScene(self._model, data, self._options, self._perturb, self._seg_camera,
+                               mujoco.mjtCatBit.mjCAT_ALL, scene)
+        lut = np.full(scene.ngeom + 1, -1, np.int32)  # segid + 1 -> geom id
+        for geom in scene.geoms[:scene.ngeom]:
+            if geom.segid >= 0 and geom.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                lut[geom.segid + 1] = geom.objid
+        frusta = [(c.frustum_center - c.frustum_width, c.frustum_center + c.frustum_width,
+                   c.frustum_top, c.frustum_bottom) for c in scene.camera]
+        out = []
+        for u0, v0, u1, v1 in regions:
+            for cam, (left, right, top, bottom) in zip(scene.camera, frusta):
+                # the frustum of the region: pixel edges map linearly onto the image's
+                new_left, new_right = left + (right - left) * u0 / width, left + (right - left) * u1 / width
+                cam.frustum_center, cam.frustum_width = 0.5 * (new_left + new_right), 0.5 * (new_right - new_left)
+                cam.frustum_top = top - (top - bottom) * v0 / height
+                cam.frustum_bottom = top - (top - bottom) * v1 / height
+            rect = mujoco.MjrRect(0, 0, u1 - u0, v1 - v0)
+            mujoco.mjr_render(rect, scene, self._context)
+            colour = np.empty((v1 - v0, u1 - u0, 3), np.uint8)
+            mujoco.mjr_readPixels(colour, None, rect, self._context)
+            colour = colour[::-1].astype(np.int32)  # OpenGL rows run bottom-up
+            out.append(lut[colour[..., 0] | (colour[..., 1] << 8) | (colour[..., 2] << 16)])
+        return out
 
     def close(self) -> None:
+        """Free both GL contexts (idempotent). The segmentation context is made current
+        first: freeing an MjrContext deletes its GL objects in whichever context is
+        current, which could be another renderer's."""
         self._rgb.close()
-        self._seg.close()
+        if self._gl is not None:
+            self._gl.make_current()
+            self._context.free()
+            self._gl.free()
+            self._gl = None
+
+    def __del__(self):
+        if hasattr(self, "_context"):  # (not when __init__ failed)
+            self.close()
 
 
 class ImageEffects:

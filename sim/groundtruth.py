@@ -1,9 +1,11 @@
 """Ground truth seen by the camera: visible person boxes and visible fractions.
 
 The visible box comes from the segmentation render (pixels of the person's geoms that
-the camera sees). The visible fraction divides that pixel count by the person's
-unoccluded, unclipped silhouette, rasterised from the projected convex hulls of its
-body parts, so occlusion by people or walls and leaving the image both lower it.
+the camera sees), rendered only for the image rectangles the people's projected outlines
+can cover (``render_regions``). The visible fraction divides that pixel count by the
+person's unoccluded, unclipped silhouette, rasterised from the projected convex hulls of
+its body parts (only for people in view), so occlusion by people or walls and leaving
+the image both lower it.
 """
 from __future__ import annotations
 
@@ -73,47 +75,149 @@ def visible_boxes(labels: np.ndarray, n_people: int) -> tuple[list[np.ndarray | 
     return boxes, counts
 
 
-def silhouette(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics,
-               near: float = 0.05) -> tuple[int, int, np.ndarray | None]:
-    """Pixel area (all, and inside the image) and box [u_tl, v_tl, u_br, v_br] of the
-    union of the projected convex parts, not clipped to the image; (0, 0, None) when
-    nothing is in front of the camera."""
-    hulls = []
+@dataclass(frozen=True)
+class Outline:
+    """A person's body parts projected into the image, occlusion ignored.
+
+    hulls : (K_i, 2) float32 convex hulls (u, v px) of the parts in front of the camera.
+    box : [u_tl, v_tl, u_br, v_br] (px) of the hulls, not clipped to the image; None when
+          nothing is in front of the camera.
+    bounded : False when a part reaches within ``near`` of the camera plane, where its
+              rendered image may extend beyond ``box``.
+    """
+
+    hulls: list[np.ndarray]
+    box: np.ndarray | None
+    bounded: bool
+
+
+def outline(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics,
+            near: float = 0.05) -> Outline:
+    """Outline of the (N_i, 3) world-vertex convex parts of one person."""
+    hulls, bounded = [], True
     for part in parts_world:
         opt = pose.to_optical(part)
-        opt = opt[opt[:, 2] > near]
+        front = opt[:, 2] > near
+        if not front.all() and (opt[:, 2] > 0.0).any():
+            bounded = False
+        opt = opt[front]
         if len(opt) < 3:
             continue
         u = k.fx * opt[:, 0] / opt[:, 2] + k.cx
         v = k.fy * opt[:, 1] / opt[:, 2] + k.cy
         hulls.append(cv2.convexHull(np.stack([u, v], 1).astype(np.float32)).reshape(-1, 2))
     if not hulls:
-        return 0, 0, None
+        return Outline([], None, bounded)
     allpts = np.concatenate(hulls)
-    box = np.concatenate([allpts.min(0), allpts.max(0)]).astype(float)
+    return Outline(hulls, np.concatenate([allpts.min(0), allpts.max(0)]).astype(float), bounded)
+
+
+def silhouette_area(shape: Outline, k: CameraIntrinsics) -> tuple[int, int]:
+    """Pixel area of the union of the outline's hulls, all of it and inside the image
+    ((0, 0) without hulls)."""
+    if not shape.hulls:
+        return 0, 0
+    allpts = np.concatenate(shape.hulls)
     lo = np.floor(allpts.min(0)).astype(int)
     size = np.ceil(allpts.max(0)).astype(int) - lo + 1
     if size.prod() > 64 * k.width * k.height:  # absurdly close: count hull areas
-        return int(sum(cv2.contourArea(h) for h in hulls)), k.width * k.height, box
+        return int(sum(cv2.contourArea(h) for h in shape.hulls)), k.width * k.height
     canvas = np.zeros((size[1], size[0]), np.uint8)
-    for hull in hulls:
+    for hull in shape.hulls:
         cv2.fillConvexPoly(canvas, np.round(hull - lo).astype(np.int32), 1)
     u0, v0 = max(-lo[0], 0), max(-lo[1], 0)
     inside = canvas[v0:max(k.height - lo[1], 0), u0:max(k.width - lo[0], 0)]
-    return int(np.count_nonzero(canvas)), int(np.count_nonzero(inside)), box
+    return int(np.count_nonzero(canvas)), int(np.count_nonzero(inside))
 
 
-def person_views(labels: np.ndarray, parts: list[list[np.ndarray]], pose: CameraPose,
-                 k: CameraIntrinsics) -> list[PersonView]:
-    """PersonView per person (order of ``parts``) for one frame."""
-    boxes, counts = visible_boxes(labels, len(parts))
-    views = []
-    for box, count, person_parts in zip(boxes, counts, parts):
-        full, inside, full_box = silhouette(person_parts, pose, k)
-        if box is None:
-            views.append(PersonView(None, 0.0, 0, full_box, 0.0))
+Rect = tuple[int, int, int, int]
+"""[u0, v0, u1, v1) (px) of an image rectangle."""
+
+REGION_MARGIN = 2
+"""Pixels added around the outlines' boxes in ``render_regions`` (rounding of the raster)."""
+MERGE_PIXELS = 4000
+"""Two regions are rendered as one when their bounding rectangle adds at most this many
+pixels: about the fixed cost of one more segmentation render, in pixels of llvmpipe."""
+
+
+def _area(r: Rect) -> int:
+    return (r[2] - r[0]) * (r[3] - r[1])
+
+
+def _union(a: Rect, b: Rect) -> Rect:
+    return min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])
+
+
+def render_regions(shapes: list[Outline], k: CameraIntrinsics) -> tuple[list[Rect], list[int]]:
+    """Image rectangles that hold every pixel a person can cover, and per person the
+    index of the one holding her outline's box plus REGION_MARGIN (-1: not in view).
+
+    Each person's box is clipped to the image; boxes whose bounding rectangle adds at
+    most MERGE_PIXELS to their areas are merged. The whole image when an outline is not
+    bounded.
+    """
+    if not all(s.bounded for s in shapes):
+        return [(0, 0, k.width, k.height)], [0] * len(shapes)
+    regions: list[Rect] = []
+    members: list[list[int]] = []
+    for i, shape in enumerate(shapes):
+        if shape.box is None:
             continue
-        fraction = min(1.0, count / full) if full > 0 else 1.0
-        unoccluded = min(1.0, count / inside) if inside > 0 else 1.0
-        views.append(PersonView(box, float(fraction), int(count), full_box, float(unoccluded)))
-    return views
+        u0, v0 = (np.floor(shape.box[:2]).astype(int) - REGION_MARGIN).tolist()
+        u1, v1 = (np.ceil(shape.box[2:]).astype(int) + REGION_MARGIN).tolist()
+        rect = max(u0, 0), max(v0, 0), min(u1, k.width), min(v1, k.height)
+        if rect[0] < rect[2] and rect[1] < rect[3]:
+            regions.append(rect)
+            members.append([i])
+    merged = True
+    while merged:
+        merged = False
+        for a in range(len(regions)):
+            for b in range(a + 1, len(regions)):
+                union = _union(regions[a], regions[b])
+                if _area(union) <= _area(regions[a]) + _area(regions[b]) + MERGE_PIXELS:
+                    regions[a], members[a] = union, members[a] + members.pop(b)
+                    regions.pop(b)
+                    merged = True
+                    break
+            if merged:
+                break
+    owner = [-1] * len(shapes)
+    for r, people in enumerate(members):
+        for i in people:
+            owner[i] = r
+    return regions, owner
+
+
+def person_views(labels: np.ndarray, shapes: list[Outline], k: CameraIntrinsics) -> list[PersonView]:
+    """PersonView per person (order of ``shapes``) from the (H, W) label image of a frame."""
+    boxes, counts = visible_boxes(labels, len(shapes))
+    return [_view(box, count, shape, k) for box, count, shape in zip(boxes, counts, shapes)]
+
+
+def _view(box: np.ndarray | None, count: int, shape: Outline, k: CameraIntrinsics) -> PersonView:
+    if box is None:
+        return PersonView(None, 0.0, 0, shape.box, 0.0)
+    full, inside = silhouette_area(shape, k)
+    fraction = min(1.0, count / full) if full > 0 else 1.0
+    unoccluded = min(1.0, count / inside) if inside > 0 else 1.0
+    return PersonView(box, float(fraction), int(count), shape.box, float(unoccluded))
+
+
+def frame_views(geom_ids: list[np.ndarray], regions: list[Rect], owner: list[int],
+                shapes: list[Outline], geom_to_person: np.ndarray,
+                k: CameraIntrinsics) -> tuple[np.ndarray, list[PersonView]]:
+    """(H, W) int16 label image (person index, -1 elsewhere) and PersonView per person of
+    one frame, from the (v1 - v0, u1 - u0) geom ids rendered for each of ``regions``
+    and ``owner``, the region of each person (``render_regions``)."""
+    labels = np.full((k.height, k.width), -1, np.int16)
+    for (u0, v0, u1, v1), ids in zip(regions, geom_ids):
+        labels[v0:v1, u0:u1] = label_image(ids, geom_to_person)
+    views = [PersonView(None, 0.0, 0, s.box, 0.0) for s in shapes]
+    for r, (u0, v0, u1, v1) in enumerate(regions):
+        boxes, counts = visible_boxes(labels[v0:v1, u0:u1], len(shapes))
+        offset = np.array([u0, v0, u0, v0], dtype=float)
+        for i in (i for i, o in enumerate(owner) if o == r):
+            box = None if boxes[i] is None else boxes[i] + offset
+            views[i] = _view(box, counts[i], shapes[i], k)
+    return labels, views

@@ -18,7 +18,7 @@ import numpy as np
 from mpf.types import Pose2D
 from sim.arenas import ArenaConfig, ArenaLayout, build_arena, set_light_scale
 from sim.camera import CAMERA_NAME, CameraConfig, add_camera
-from sim.groundtruth import CameraPose, PersonView, label_image, person_views
+from sim.groundtruth import CameraPose, PersonView, label_image, outline, person_views
 from sim.humans import Person, PersonConfig, add_person
 from sim.humans.body import BodyDims
 from sim.humans.config import StartPose
@@ -132,8 +132,9 @@ class Stage:
         labels = label_image(geom_ids, self._geom_to_person)
         pose = CameraPose.from_mujoco(self.data.cam_xpos[self._camera_id],
                                       self.data.cam_xmat[self._camera_id])
-        parts = [p.convex_parts_world() if i in placed else [] for i, p in enumerate(self._people)]
-        return rgb, person_views(labels, parts, pose, self.intrinsics)
+        shapes = [outline(p.convex_parts_world() if i in placed else [], pose, self.intrinsics)
+                  for i, p in enumerate(self._people)]
+        return rgb, person_views(labels, shapes, self.intrinsics)
 
 
 class _OneContextRenderer:
