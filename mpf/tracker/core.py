@@ -53,8 +53,10 @@ class TrackFilter(Protocol):
 class ObservationModel(Protocol):
     """Turns detections into measurements and starts filters from them."""
 
-    def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D) -> Any | None:
-        """The processed measurement of ``detection``, or None when it gives none."""
+    def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D,
+                others: np.ndarray) -> Any | None:
+        """The processed measurement of ``detection``, or None when it gives none;
+        ``others`` (M, 4) are the frame's other boxes (people who may hide part of her)."""
 
     def start(self, detection: Detection, measurement: Any, camera: CameraModel,
               pose: Pose2D) -> TrackFilter | None:
@@ -105,10 +107,11 @@ class Tracker:
         self._stamp = stamp
         pose = odom.pose
 
-        keep = overlap_keep(np.array([d.box for d in detections]).reshape(-1, 4), self._overlap)
+        boxes = np.array([d.box for d in detections], dtype=float).reshape(-1, 4)
+        keep = overlap_keep(boxes, self._overlap)
         measured = []  # (detection index, processed measurement)
         for index in np.flatnonzero(keep):
-            meas = self._model.measure(detections[index], camera, pose)
+            meas = self._model.measure(detections[index], camera, pose, np.delete(boxes, index, axis=0))
             if meas is not None:
                 measured.append((int(index), meas))
 

@@ -181,8 +181,9 @@ class HeightModel:
     def __init__(self, cfg: HeightTrackerConfig):
         self._cfg = cfg
 
-    def measure(self, detection: Detection, camera: CameraModel,
-                pose: Pose2D) -> KeypointMeasurement | None:
+    def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D,
+                others: np.ndarray) -> KeypointMeasurement | None:
+        """Keypoints -> measurement; ``others`` are not needed (a hidden ankle is not a keypoint)."""
         kp = detection.keypoints
         if kp is None:
             return None

@@ -76,6 +76,10 @@ class WidthObservationConfig:
         doc="a box edge within max(side_cut_px, side_cut_share x box width) of the image's side "
             "counts as cut by it (detectors place the edges of a cut box a few pixels either "
             "side of it, more the larger the box)", unit="px", range=(0.0, None)))
+    occluder_cut: bool = field(default=False, metadata=dict(
+        doc="a box edge inside a wider box of the same frame (a nearer person hiding her) "
+            "counts as cut like the image side (ours, off by default: docs/pipeline.md has "
+            "what it does)"))
     side_cut_share: float = field(default=0.08, metadata=dict(
         doc="see side_cut_px", range=(0.0, 1.0)))
     edge_continuation: float = field(default=0.25, metadata=dict(
@@ -115,7 +119,8 @@ class GroundMeasurement:
 
 @dataclass(frozen=True)
 class EdgeMeasurement:
-    """A box cut by the image's side: only its inner edge is a true silhouette edge.
+    """A box cut on one side, by the image's side or by a nearer person's box: only its
+    other edge is a true silhouette edge.
 
     The person's centre lies ``radius`` beside the edge's tangent ray, at a range (from
     the camera, m, in the ground plane) of at most ``max_range`` (the width range of
@@ -235,15 +240,35 @@ def measure_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
     return GroundMeasurement(position, near, origin, far)
 
 
+def occluded_sides(box: np.ndarray, others: np.ndarray, margin: float) -> tuple[bool, bool]:
+    """Whether the (4,) box's left and right edges lie inside a wider box of ``others``
+    (M, 4), by more than ``margin`` px: there a nearer person hides her, so the edge is
+    that person's, not her silhouette's."""
+    left = right = False
+    for o in np.asarray(others, dtype=float).reshape(-1, 4):
+        if o[2] - o[0] > box[2] - box[0]:
+            left = left or o[0] + margin < box[0] < o[2] - margin
+            right = right or o[0] + margin < box[2] < o[2] - margin
+    return left, right
+
+
 def measure_detection_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
-                          cfg: WidthObservationConfig) -> GroundMeasurement | EdgeMeasurement | None:
+                          cfg: WidthObservationConfig,
+                          others: np.ndarray = np.zeros((0, 4))) -> GroundMeasurement | EdgeMeasurement | None:
     """(4,) box -> its measurement under ``cfg.side_cut``: a ``GroundMeasurement``, an
-    ``EdgeMeasurement`` for a box cut by one side of the image, or None (dropped)."""
+    ``EdgeMeasurement`` for a box cut on one side (by the image's side or, with
+    ``cfg.occluder_cut``, by a wider box of the frame's ``others`` (M, 4) overlapping that
+    edge: a nearer person), or None (dropped; also a box cut on both sides when one of
+    them is an occluder's: no edge of hers is seen)."""
     k = camera.intrinsics
     margin = max(cfg.side_cut_px, cfg.side_cut_share * float(box[2] - box[0]))
-    cut_left = box[0] <= margin
-    cut_right = box[2] >= k.width - margin
-    if cfg.side_cut == "width" or cut_left == cut_right:  # uncut, or cut on both sides: she is very near
+    hidden_left, hidden_right = occluded_sides(box, others, margin) \
+        if cfg.occluder_cut and cfg.side_cut != "width" else (False, False)
+    cut_left = box[0] <= margin or hidden_left
+    cut_right = box[2] >= k.width - margin or hidden_right
+    if cut_left and cut_right and (hidden_left or hidden_right):
+        return None
+    if cfg.side_cut == "width" or cut_left == cut_right:  # uncut, or cut by both image sides: she is very near
         return measure_box(box, camera, pose, cfg)
     if cfg.side_cut == "drop" or box[2] - box[0] <= margin:  # a sliver has no inner edge
         return None

@@ -14,7 +14,8 @@ from mpf.camera import CameraModel, CameraMount, D435I_COLOR_640x360
 from mpf.tracker import HeightTracker, WidthTracker, WidthTrackerConfig, track_in_base
 from mpf.tracker.association import AssociationConfig
 from mpf.tracker.lifecycle import LifecycleConfig
-from mpf.tracker.width_model import EdgeMeasurement, WidthObservationConfig, measure_box, measure_detection_box
+from mpf.tracker.width_model import (EdgeMeasurement, GroundMeasurement, WidthObservationConfig, measure_box,
+                                     measure_detection_box)
 from mpf.types import Detection, Odometry, Pose2D
 
 CAM = CameraModel(D435I_COLOR_640x360, CameraMount(z=0.88))
@@ -427,3 +428,24 @@ def test_a_sliver_at_the_image_side_gives_no_measurement():
     assert measure_detection_box(np.array([width - 6.0, 40, width, 300]), CAM, pose, cfg) is None
     assert isinstance(measure_detection_box(np.array([width - 60.0, 40, width, 300]), CAM, pose, cfg),
                       EdgeMeasurement)
+
+
+def test_a_box_partly_hidden_by_a_nearer_persons_box_measures_only_its_own_edge():
+    pose, cfg = Pose2D(0.0, 0.0, 0.0), WidthObservationConfig(occluder_cut=True)
+    her = np.array([300.0, 20, 380, 330])  # 80 px: her visible part
+    nearer = np.array([340.0, 0, 600, 360])  # a wider box covers her right edge by 40 px
+    m = measure_detection_box(her, CAM, pose, cfg, nearer[None])
+    assert isinstance(m, EdgeMeasurement) and m.side == -1  # only her left edge (clockwise of it: her body)
+    alone = measure_detection_box(her, CAM, pose, cfg)
+    assert isinstance(alone, GroundMeasurement)
+    assert m.max_range == pytest.approx(float(np.hypot(*(alone.position - m.origin))), rel=0.05)
+    # both edges inside wider boxes: no edge of hers is seen, no measurement
+    assert measure_detection_box(her, CAM, pose, cfg, np.array([[200.0, 0, 560, 360]])) is None
+    # one edge behind a nearer person, the other cut by the image side: nothing either
+    assert measure_detection_box(np.array([0.0, 20, 80, 330]), CAM, pose, cfg, np.array([[50.0, 0, 300, 360]])) is None
+    # neighbours whose boxes touch by a few px, or a narrower box over hers, change nothing
+    touching = np.array([[375.0, 0, 600, 360], [320.0, 100, 360, 200]])
+    assert isinstance(measure_detection_box(her, CAM, pose, cfg, touching), GroundMeasurement)
+    # off (the default), and under side_cut: width (the paper's), every such box measures its width
+    for plain in (WidthObservationConfig(), WidthObservationConfig(occluder_cut=True, side_cut="width")):
+        assert isinstance(measure_detection_box(her, CAM, pose, plain, nearer[None]), GroundMeasurement)
