@@ -16,15 +16,20 @@ from mpf.cli import EXIT_BAD_INPUT, main
 from sim.regress import engines, run_suite
 from sim.regress.engines import START_TOPIC, make_engine
 
-SEEDS = [0, 1, 2]
+SEEDS = [0, 1]
+"""One episode per worker: the killed worker's is run again, the other's must not be."""
+SECONDS = 1.0
+"""Sim seconds per episode: a few frames are enough for the reports to be compared (the
+episode's wall time, with the world's build, still spans the kill: it starts at the first
+start event)."""
 
 
 @pytest.fixture
 def suite(tmp_path):
-    """A suites and a baseline file of three 2 s oracle episodes on `default`."""
+    """A suites and a baseline file of two 1 s oracle episodes on `default`."""
     suites, baseline = tmp_path / "suites.yaml", tmp_path / "baseline.yaml"
     suites.write_text(yaml.safe_dump({"suites": {"s": {"episodes": [
-        {"scenario": "default", "variant": "oracle", "seeds": SEEDS, "seconds": 2.0}]}}}))
+        {"scenario": "default", "variant": "oracle", "seeds": SEEDS, "seconds": SECONDS}]}}}))
     loose = {"value": 0, "better": "lower", "margin": 100}
     baseline.write_text(yaml.safe_dump({"suites": {"s": [{"scenario": "default", "variant": "oracle",
                                                           "metrics": {"collisions": loose}}]}}))
