@@ -168,7 +168,7 @@ class SimRobot:
             self.world.step(int(round((t_next - self.now()) / self._timestep)))
         if next_control <= self.now() + 0.5 * self._timestep:
             with self._timed("physics"):
-                self.world.update_people()
+                self.world.update_people(visual=False)  # the capture below poses the limbs
                 self.world.robot.control_step(self.now())
                 self._odometry.update(self.world.robot.odometry())
             self._ticks += 1

@@ -91,14 +91,15 @@ class World:
     def time(self) -> float:
         return float(self.data.time)
 
-    def update_people(self) -> None:
+    def update_people(self, visual: bool = True) -> None:
         """Move every person to her pose at the current sim time (scripted, or steered
         around the robot and the others: sim.humans.crowd), and set the arena lights to
-        their scheduled level (``arena.lighting.changes``)."""
+        their scheduled level (``arena.lighting.changes``). ``visual`` False moves only
+        the bodies the physics sees (``sim.humans.Person.update``): enough between renders."""
         pose, v, _ = self.robot.ground_truth()
         self.crowd.advance(self.time, pose.x, pose.y, v * math.cos(pose.yaw), v * math.sin(pose.yaw))
         for person in self.people:
-            person.update(self.time)
+            person.update(self.time, visual)
         scale = light_scale_at(self.scenario.arena.lighting.changes, self.time)
         if scale != self._light_scale:
             set_light_scale(self.model, self.layout, scale)

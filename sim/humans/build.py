@@ -7,8 +7,8 @@ import numpy as np
 from mpf.types import Pose2D
 from sim.humans.body import HIP_Z, BodyDims
 from sim.humans.config import Appearance, JacketEvent, PersonConfig
-from sim.humans.figure import (JACKET_FLAG, JACKET_SUFFIX, mocap_bodies, parts, prefix,
-                               world_poses)
+from sim.humans.figure import (COLLISION_BODY, JACKET_FLAG, JACKET_SUFFIX, mocap_bodies, parts,
+                               prefix, world_poses)
 from sim.humans.gait import Gait
 
 VISUAL = dict(group=2, contype=0, conaffinity=0)
@@ -60,13 +60,14 @@ def add_person(spec: mujoco.MjSpec, cfg: PersonConfig, appearance: Appearance) -
         bodies[part.body].add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name,
                                    material=material, **VISUAL)
     height = dims.height
+    carrier = bodies[COLLISION_BODY[cfg.body]]
     if cfg.body == "cylinder":
-        bodies["root"].add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                                size=[collision_radius(cfg.body, dims.shoulder_width), 0.5 * height, 0.0],
-                                pos=[0.0, 0.0, 0.5 * height], **COLLISION)
+        carrier.add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                         size=[collision_radius(cfg.body, dims.shoulder_width), 0.5 * height, 0.0],
+                         pos=[0.0, 0.0, 0.5 * height], **COLLISION)
     else:
         radius = collision_radius(cfg.body, dims.shoulder_width)
-        bodies["torso"].add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                                 size=[radius, 0.5 * height - radius, 0.0],
-                                 pos=[0.0, 0.0, 0.5 * height - dims.h(HIP_Z)], **COLLISION)
+        carrier.add_geom(name=pre + "collision", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                         size=[radius, 0.5 * height - radius, 0.0],
+                         pos=[0.0, 0.0, 0.5 * height - dims.h(HIP_Z)], **COLLISION)
     spec.add_numeric(name=pre + JACKET_FLAG, data=[float(worn)])

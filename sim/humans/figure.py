@@ -80,13 +80,25 @@ def to_world(pose: Pose2D, pos: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray
 
 def world_poses(kind: Kind, gait: Gait, pose: Pose2D) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """World pose of each mocap body: name -> ((3,) position m, (4,) quaternion wxyz)."""
-    out = {}
-    for name, (pos, rot) in segment_poses(kind, gait).items():
-        wpos, wrot = to_world(pose, pos, rot)
-        quat = np.empty(4)
-        mujoco.mju_mat2Quat(quat, wrot.ravel())
-        out[name] = (wpos, quat)
-    return out
+    return {name: _world_quat(pose, pos, rot) for name, (pos, rot) in segment_poses(kind, gait).items()}
+
+
+COLLISION_BODY = {"cylinder": "root", "mesh": "torso"}
+"""The mocap body that carries a person's collision geom, per body kind."""
+
+
+def collision_pose(kind: Kind, gait: Gait, pose: Pose2D) -> tuple[np.ndarray, np.ndarray]:
+    """World pose of the ``COLLISION_BODY`` alone, as ``world_poses`` gives it (same
+    floats) without posing the limbs: ((3,) position m, (4,) quaternion wxyz)."""
+    local = np.zeros(3) if kind == "cylinder" else gait.pelvis()
+    return _world_quat(pose, local, np.eye(3))
+
+
+def _world_quat(pose: Pose2D, pos: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    wpos, wrot = to_world(pose, pos, rot)
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, wrot.ravel())
+    return wpos, quat
 
 
 def keypoints(kind: Kind, dims: B.BodyDims,

@@ -29,6 +29,8 @@ MOCAP_BODIES = ("torso", "upper_arm_l", "upper_arm_r", "forearm_l", "forearm_r",
                 "thigh_l", "thigh_r", "shin_l", "shin_r")
 """Mocap bodies of the articulated figure; each hangs along its local -z axis from its
 joint (torso: origin at the pelvis, hip-joint height)."""
+LEGS = (("l", 1.0, 0.0), ("r", -1.0, math.pi))
+"""(side, sign: +1 left, -1 right, gait phase offset rad) of the two legs."""
 
 
 def step_length(speed: float, height: float) -> float:
@@ -57,24 +59,47 @@ class Gait:
         self.speed = speed
         self.phase = (self.phase + math.pi * cadence(speed, self.dims.height) * dt) % (2 * math.pi)
 
+    def _amplitude(self) -> float:
+        """Hip swing amplitude (rad) at the current speed."""
+        d = self.dims
+        return math.asin(min(0.9, step_length(self.speed, d.height) / (2.0 * d.leg_length)))
+
+    def _leg(self, sign: float, offset: float, amp: float):
+        """One leg (``sign`` +1 left, -1 right; phase ``offset`` rad) in the frame of the
+        hip-joint centre: hip and knee positions (3,) m, thigh and shin rotations (3, 3),
+        foot height (m)."""
+        d = self.dims
+        phi = self.phase + offset
+        hip = amp * math.sin(phi)
+        knee = KNEE_GAIN * amp * max(0.0, math.cos(phi - math.pi / 12)) ** 2
+        hip_pos = np.array([0.0, sign * d.hip_y, 0.0])
+        thigh_r = _pitch(hip)
+        knee_pos = hip_pos + thigh_r @ np.array([0.0, 0.0, -d.h(B.THIGH)])
+        shin_r = _pitch(hip - knee)
+        foot = (knee_pos + shin_r @ np.array([0.0, 0.0, -d.h(B.SHANK)]))[2]
+        return hip_pos, thigh_r, knee_pos, shin_r, foot
+
+    def pelvis(self, feet: list[float] | None = None) -> np.ndarray:
+        """(3,) person-frame position (m) of the torso body (the pelvis), set so the lower
+        foot touches the floor; ``feet``: the two foot heights if already known."""
+        if feet is None:
+            amp = self._amplitude()
+            feet = [self._leg(sign, offset, amp)[4] for _, sign, offset in LEGS]
+        return np.array([0.0, 0.0, self.dims.h(B.ANKLE_Z) - min(feet)])
+
     def segment_poses(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Pose of every mocap body in the person frame: name -> ((3,) position m,
         (3, 3) rotation)."""
         d = self.dims
-        amp = math.asin(min(0.9, step_length(self.speed, d.height) / (2.0 * d.leg_length)))
+        amp = self._amplitude()
         poses: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         feet = []
-        for side, sign, offset in (("l", 1.0, 0.0), ("r", -1.0, math.pi)):
-            phi = self.phase + offset
-            hip = amp * math.sin(phi)
-            knee = KNEE_GAIN * amp * max(0.0, math.cos(phi - math.pi / 12)) ** 2
-            hip_pos = np.array([0.0, sign * d.hip_y, 0.0])
-            thigh_r = _pitch(hip)
-            knee_pos = hip_pos + thigh_r @ np.array([0.0, 0.0, -d.h(B.THIGH)])
-            shin_r = _pitch(hip - knee)
-            feet.append((knee_pos + shin_r @ np.array([0.0, 0.0, -d.h(B.SHANK)]))[2])
+        for side, sign, offset in LEGS:
+            hip_pos, thigh_r, knee_pos, shin_r, foot = self._leg(sign, offset, amp)
+            feet.append(foot)
             poses["thigh_" + side] = (hip_pos, thigh_r)
             poses["shin_" + side] = (knee_pos, shin_r)
+            phi = self.phase + offset
             arm = -ARM_GAIN * amp * math.sin(phi)
             shoulder_pos = np.array([0.0, sign * d.shoulder_y, d.h(B.SHOULDER_Z - B.HIP_Z)])
             upper_r = _roll(sign * ARM_ABDUCTION) @ _pitch(arm)
@@ -82,7 +107,7 @@ class Gait:
             poses["upper_arm_" + side] = (shoulder_pos, upper_r)
             poses["forearm_" + side] = (elbow_pos, upper_r @ _pitch(
                 ELBOW_REST + ELBOW_SWING * max(0.0, arm)))
-        pelvis = np.array([0.0, 0.0, d.h(B.ANKLE_Z) - min(feet)])
+        pelvis = self.pelvis(feet)
         poses["torso"] = (np.zeros(3), np.eye(3))
         return {name: (pelvis + pos, rot) for name, (pos, rot) in poses.items()}
 

@@ -7,8 +7,8 @@ import numpy as np
 from mpf.types import Pose2D
 from sim.humans.body import BodyDims
 from sim.humans.config import JacketEvent, PersonConfig
-from sim.humans.figure import (JACKET_FLAG, JACKET_SUFFIX, keypoints, mocap_bodies,
-                               prefix, segment_poses, to_world, world_poses)
+from sim.humans.figure import (COLLISION_BODY, JACKET_FLAG, JACKET_SUFFIX, collision_pose, keypoints,
+                               mocap_bodies, prefix, segment_poses, to_world, world_poses)
 from sim.humans.gait import Gait
 from sim.humans.motion import path_points
 
@@ -29,8 +29,9 @@ class Person:
     """Drives the mocap bodies of person ``cfg`` (resolved config) in ``model``/``data``
     from her planar ``motion`` (a MotionModel, or sim.humans.crowd's SteeredMotion).
 
-    Call ``update(t)`` every control tick after the motion has advanced to ``t``; the
-    accessors read the state of the last update (the start pose before the first).
+    Call ``update(t)`` every control tick after the motion has advanced to ``t``
+    (``visual=False`` between renders); the accessors read the state of the last update
+    (the start pose before the first).
     """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, cfg: PersonConfig, motion):
@@ -71,22 +72,29 @@ class Person:
         mujoco.mju_quat2Mat(rot, m.geom_quat[geom])
         return m.geom_pos[geom] + m.mesh_vert[start:start + count] @ rot.reshape(3, 3).T
 
-    def _place(self, t: float) -> None:
-        for name, (pos, quat) in world_poses(self.cfg.body, self._gait, self.pose()).items():
-            self._data.mocap_pos[self._mocap[name]] = pos
-            self._data.mocap_quat[self._mocap[name]] = quat
+    def _place(self, t: float, visual: bool = True) -> None:
+        if visual:
+            for name, (pos, quat) in world_poses(self.cfg.body, self._gait, self.pose()).items():
+                self._data.mocap_pos[self._mocap[name]] = pos
+                self._data.mocap_quat[self._mocap[name]] = quat
+        else:
+            mocap = self._mocap[COLLISION_BODY[self.cfg.body]]
+            self._data.mocap_pos[mocap], self._data.mocap_quat[mocap] = collision_pose(
+                self.cfg.body, self._gait, self.pose())
         worn = jacket_worn(self._jacket_initial, self.cfg.events, t)
         if worn != self._jacket:
             for geom, regular, jacket in self._switch:
                 self._model.geom_matid[geom] = jacket if worn else regular
             self._jacket = worn
 
-    def update(self, t: float) -> None:
+    def update(self, t: float, visual: bool = True) -> None:
         """Take the motion's state at episode time ``t`` (s): step the gait and write the
-        mocap poses and the jacket material."""
+        mocap poses and the jacket material. ``visual`` False poses only the body that
+        carries the collision geom (what the physics sees; the limbs keep their last
+        pose until the next visual update, before a render)."""
         self._gait.advance(self.motion.state.speed, t - self._t)
         self._t = t
-        self._place(t)
+        self._place(t, visual)
 
     def pose(self) -> Pose2D:
         """Planar pose (world: m, rad)."""
