@@ -93,19 +93,27 @@ class Outline:
 
 def outline(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics,
             near: float = 0.05) -> Outline:
-    """Outline of the (N_i, 3) world-vertex convex parts of one person."""
-    hulls, bounded = [], True
-    for part in parts_world:
-        opt = pose.to_optical(part)
-        front = opt[:, 2] > near
-        if not front.all() and (opt[:, 2] > 0.0).any():
-            bounded = False
-        opt = opt[front]
-        if len(opt) < 3:
-            continue
-        u = k.fx * opt[:, 0] / opt[:, 2] + k.cx
-        v = k.fy * opt[:, 1] / opt[:, 2] + k.cy
-        hulls.append(cv2.convexHull(np.stack([u, v], 1).astype(np.float32)).reshape(-1, 2))
+    """Outline of the (N_i, 3) world-vertex convex parts of one person (projected in one
+    batch, one hull per part)."""
+    if not parts_world:
+        return Outline([], None, True)
+    opt = pose.to_optical(np.concatenate(parts_world))
+    depth = opt[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        uv = np.stack([k.fx * opt[:, 0] / depth + k.cx, k.fy * opt[:, 1] / depth + k.cy], 1).astype(np.float32)
+    sizes = np.array([len(p) for p in parts_world])
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    front = depth > near
+    n_front = np.add.reduceat(front, starts)
+    n_ahead = np.add.reduceat(depth > 0.0, starts)
+    bounded = not np.any((n_front < sizes) & (n_ahead > 0))
+    hulls = []
+    for start, size, count in zip(starts.tolist(), sizes.tolist(), n_front.tolist()):
+        if count == size:
+            hulls.append(cv2.convexHull(uv[start:start + size]).reshape(-1, 2))
+        elif count >= 3:
+            part = uv[start:start + size][front[start:start + size]]
+            hulls.append(cv2.convexHull(part).reshape(-1, 2))
     if not hulls:
         return Outline([], None, bounded)
     allpts = np.concatenate(hulls)
