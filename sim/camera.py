@@ -91,7 +91,11 @@ class Renderer:
         self._camera = model.camera(CAMERA_NAME).id
         self._gl = mujoco.GLContext(width, height)
         self._gl.make_current()
-        self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        samples, model.vis.quality.offsamples = model.vis.quality.offsamples, 0
+        try:  # one sample per pixel: ids are not blended (MuJoCo draws them unsmoothed anyway)
+            self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        finally:
+            model.vis.quality.offsamples = samples
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
         self._seg_scene = mujoco.MjvScene(model, maxgeom=self._rgb.scene.maxgeom)
         self._seg_camera = mujoco.MjvCamera()
