@@ -27,7 +27,7 @@ from sim.followers import OracleFollower
 from sim.metrics import BODY_RADIUS, FollowMetrics, SafetyMetrics
 from sim.observers import FollowScoring, GroundTruthLog, PipelineLog, Progress, SafetyScoring, VideoOverlay
 from sim.pipeline_eval import PipelineMetrics, StageTiming
-from sim.plot import RunPlot
+from sim.plot import write_plot
 from sim.runner import Episode, Observer, no_detections
 from sim.scenario import Scenario, load_scenario, resolve_scenario
 from sim.world import World
@@ -50,8 +50,9 @@ def prepare_output(out: Path, overwrite: bool, files: tuple[str, ...] = RUN_FILE
 
 class EpisodeSummary(NamedTuple):
     """What an episode wrote: ``metrics`` (metrics.json, deterministic) and ``timing``
-    (timing.json: wall_seconds, real_time_factor, sim_ms_per_frame and, for pipeline
-    runs, the stages' mean ms_per_frame)."""
+    (timing.json: wall_seconds of the episode with its observers, not of the plot.png
+    drawn after it; real_time_factor, sim_ms_per_frame and, for pipeline runs, the
+    stages' mean ms_per_frame)."""
 
     metrics: dict
     timing: dict
@@ -109,12 +110,12 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
         observers.append(PipelineLog(out, world, scoring, stage_timing, 1.0 / scenario.camera.fps))
     if video:
         observers.append(VideoOverlay(world, out / "video.mp4"))
-    observers.append(RunPlot(out, world, metrics.contacts, pipeline is not None, scenario.detector.min_visible_fraction))
     if watch is not None:
         observers.append(watch(world))
     start = time.perf_counter()
     episode.run(observers + [Progress(world, duration, progress)])
-    wall = time.perf_counter() - start
+    wall = time.perf_counter() - start  # the episode; the plot below is drawn once, after it
+    write_plot(out, world, metrics.contacts, pipeline is not None, scenario.detector.min_visible_fraction)
     summary = {"scenario": scenario_name, "source": source, "seed": seed,
                "controller": "oracle" if pipeline is None else "pipeline",
                "pipeline": pipeline_name, "sim_seconds": round(world.time, 3),

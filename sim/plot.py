@@ -19,7 +19,6 @@ import numpy as np
 
 from mpf.logio import write_bytes_atomic
 from sim.contacts import ContactLog
-from sim.runner import Observer
 from sim.world import World
 
 SIZE_PX = (900, 1100)
@@ -141,20 +140,13 @@ def shade(ax, intervals: list[tuple[float, float]]) -> None:
         ax.axvspan(a, b, color="0.85", zorder=0)
 
 
-class RunPlot(Observer):
-    """plot.png in ``out`` at the episode's end, from groundtruth.csv there (and
-    frames.csv ``with_frames``); ``world``: the people, target, obstacles and following
-    distance; ``contacts``: the run's ``sim.contacts.ContactLog``; ``min_visible``: the
-    detector's smallest visible fraction (below it the target counts as occluded)."""
-
-    def __init__(self, out: Path, world: World, contacts: ContactLog, with_frames: bool, min_visible: float):
-        self.out, self.world, self.contacts = out, world, contacts
-        self.with_frames, self.min_visible = with_frames, min_visible
-
-    def on_end(self) -> None:
-        world = self.world
-        png = draw_plot(read_columns(self.out / "groundtruth.csv"),
-                        read_columns(self.out / "frames.csv") if self.with_frames else None, list(world.names),
-                        world.names[world.target_index], world.layout.polygons(), self.contacts.summary()["contacts"],
-                        world.scenario.follow.distance, self.min_visible)
-        write_bytes_atomic(self.out / "plot.png", png)
+def write_plot(out: Path, world: World, contacts: ContactLog, with_frames: bool, min_visible: float) -> None:
+    """plot.png in ``out`` from groundtruth.csv there (and frames.csv ``with_frames``);
+    ``world``: the people, target, obstacles and following distance; ``contacts``: the
+    run's ``sim.contacts.ContactLog``; ``min_visible``: the detector's smallest visible
+    fraction (below it the target counts as occluded)."""
+    png = draw_plot(read_columns(out / "groundtruth.csv"),
+                    read_columns(out / "frames.csv") if with_frames else None, list(world.names),
+                    world.names[world.target_index], world.layout.polygons(), contacts.summary()["contacts"],
+                    world.scenario.follow.distance, min_visible)
+    write_bytes_atomic(out / "plot.png", png)
