@@ -2,8 +2,9 @@
 
 One run of the default scenario (real-time pacing, sim time on /clock) serves every
 check (one test, so that pytest-xdist never starts the run twice): the robot follows
-for 20 s, then an e-stop (20.0-20.6 s), a camera stop (22.5-23.5 s) and SIGTERM to the
-robot node (24.5 s) come from a probe node at those sim times. Each check reads the
+for 12 s (through the look-alike's crossing and the third person's entry), then an
+e-stop (12.0-12.6 s), a camera stop (14.5-15.5 s) and SIGTERM to the robot node (16.5 s)
+come from a probe node at those sim times. Each check reads the
 run's logs: sim-ros's metrics.json and commands.csv (every /cmd_vel Twist with its
 arrival sim time) and the probe's action log.
 """
@@ -20,12 +21,15 @@ from pathlib import Path
 
 import pytest
 
-SECONDS = 25.5
-E_STOP_ON, E_STOP_OFF = 20.0, 20.6
-CAMERA_OFF, CAMERA_ON = 22.5, 23.5
-SIGTERM_AT = 24.5
+SECONDS = 17.5
+"""Sim seconds of the run (real time: each one is a wall second). It was 25.5 with 20 s of
+following; 12 s keep the same following thresholds with room (that run had 335 target
+points and a 14.4 m path, about 190 and 8 m by 12 s)."""
+E_STOP_ON, E_STOP_OFF = 12.0, 12.6
+CAMERA_OFF, CAMERA_ON = 14.5, 15.5
+SIGTERM_AT = 16.5
 RUN_TIMEOUT = 240.0
-"""Wall seconds the whole run may take (about 40 s on an idle 2-core box)."""
+"""Wall seconds the whole run may take (about 30 s on an idle 2-core box)."""
 TICK = 1.0 / 20.0
 """The robot node's cmd_vel timer period (s, the config's default rate)."""
 CLOCK_STEP = 0.02
@@ -115,9 +119,9 @@ def _zero_between(commands, start: float, end: float) -> bool:
     return len(window) >= (end - start) / (2 * TICK) and all(_zero(c) for c in window)
 
 
-def check_following(run, min_seconds: float = 20.0, min_points: int = 100, min_path: float = 4.0):
+def check_following(run, min_seconds: float = SECONDS - 0.5, min_points: int = 100, min_path: float = 4.0):
     """The robot node found the target and drove after her; the defaults are this run's
-    (25.5 s), the roslaunch test passes those of its shorter run."""
+    (17.5 s), the roslaunch test passes those of its shorter run."""
     m = run["metrics"]
     assert m["sim_seconds"] >= min_seconds
     assert m["target_correct_ratio"] >= 0.95, m

@@ -17,10 +17,11 @@ from tests.ros.conftest import free_port
 from tests.ros.test_end_to_end import check_following
 
 ROOT = Path(__file__).parents[2]
-SECONDS = 12.0
-"""Sim seconds of the launched run (the target walks from t = 2 s at 0.75 m/s)."""
+SECONDS = 8.0
+"""Sim seconds of the launched run (the target walks from t = 2 s at 0.75 m/s: 4.5 m by
+8 s; the robot node's following in detail is test_end_to_end's)."""
 LAUNCH_TIMEOUT = 180.0
-"""Wall seconds the launched run may take (about 25 s on an idle 2-core box)."""
+"""Wall seconds the launched run may take (about 20 s on an idle 2-core box)."""
 NODE_UP_TIMEOUT = 90.0
 """Wall seconds the robot node may take to register its topics (imports, pipeline)."""
 
