@@ -143,9 +143,10 @@ Rect = tuple[int, int, int, int]
 
 REGION_MARGIN = 2
 """Pixels added around the outlines' boxes in ``render_regions`` (rounding of the raster)."""
-MERGE_PIXELS = 4000
+MERGE_PIXELS = 30000
 """Two regions are rendered as one when their bounding rectangle adds at most this many
-pixels: about the fixed cost of one more segmentation render, in pixels of llvmpipe."""
+pixels: about the fixed cost of one more segmentation render (every geom is drawn again)
+in pixels, as measured on llvmpipe with 96 and 194 geoms (default, crowd)."""
 
 
 def _area(r: Rect) -> int:

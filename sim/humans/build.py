@@ -8,7 +8,7 @@ from mpf.types import Pose2D
 from sim.humans.body import HIP_Z, BodyDims
 from sim.humans.config import Appearance, JacketEvent, PersonConfig
 from sim.humans.figure import (COLLISION_BODY, JACKET_FLAG, JACKET_SUFFIX, mocap_bodies, parts,
-                               prefix, world_poses)
+                               prefix, segment_poses, world_poses)
 from sim.humans.gait import Gait
 
 VISUAL = dict(group=2, contype=0, conaffinity=0)
@@ -41,7 +41,7 @@ def add_person(spec: mujoco.MjSpec, cfg: PersonConfig, appearance: Appearance) -
     pre = prefix(cfg.name)
     dims = BodyDims(float(cfg.height), float(cfg.shoulder_width))
     start = Pose2D(float(cfg.start.x), float(cfg.start.y), float(cfg.start.yaw))
-    poses = world_poses(cfg.body, Gait(dims), start)
+    poses = world_poses(segment_poses(cfg.body, Gait(dims)), start)
     bodies = {}
     for name in mocap_bodies(cfg.body):
         pos, quat = poses[name]

@@ -78,9 +78,11 @@ def to_world(pose: Pose2D, pos: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray
     return np.array([pose.x, pose.y, 0.0]) + yaw @ pos, yaw @ rot
 
 
-def world_poses(kind: Kind, gait: Gait, pose: Pose2D) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """World pose of each mocap body: name -> ((3,) position m, (4,) quaternion wxyz)."""
-    return {name: _world_quat(pose, pos, rot) for name, (pos, rot) in segment_poses(kind, gait).items()}
+def world_poses(segments: dict[str, tuple[np.ndarray, np.ndarray]],
+                pose: Pose2D) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """World pose of each mocap body from its ``segment_poses`` entry, for a person at
+    ``pose``: name -> ((3,) position m, (4,) quaternion wxyz)."""
+    return {name: _world_quat(pose, pos, rot) for name, (pos, rot) in segments.items()}
 
 
 COLLISION_BODY = {"cylinder": "root", "mesh": "torso"}

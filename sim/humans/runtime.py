@@ -74,10 +74,12 @@ class Person:
 
     def _place(self, t: float, visual: bool = True) -> None:
         if visual:
-            for name, (pos, quat) in world_poses(self.cfg.body, self._gait, self.pose()).items():
+            self._segments = segment_poses(self.cfg.body, self._gait)  # kept for keypoints_world
+            for name, (pos, quat) in world_poses(self._segments, self.pose()).items():
                 self._data.mocap_pos[self._mocap[name]] = pos
                 self._data.mocap_quat[self._mocap[name]] = quat
         else:
+            self._segments = None
             mocap = self._mocap[COLLISION_BODY[self.cfg.body]]
             self._data.mocap_pos[mocap], self._data.mocap_quat[mocap] = collision_pose(
                 self.cfg.body, self._gait, self.pose())
@@ -129,7 +131,9 @@ class Person:
 
     def keypoints_world(self) -> np.ndarray:
         """(3, 3) world positions (m) of neck, left ankle, right ankle."""
-        local = keypoints(self.cfg.body, self._dims, segment_poses(self.cfg.body, self._gait))
+        if self._segments is None:  # posed for the physics only since the gait moved
+            self._segments = segment_poses(self.cfg.body, self._gait)
+        local = keypoints(self.cfg.body, self._dims, self._segments)
         pose = self.pose()
         return np.array([to_world(pose, p, np.eye(3))[0] for p in local])
 

@@ -22,7 +22,7 @@ from sim.groundtruth import CameraPose, PersonView, label_image, outline, person
 from sim.humans import Person, PersonConfig, add_person
 from sim.humans.body import BodyDims
 from sim.humans.config import StartPose
-from sim.humans.figure import mocap_bodies, prefix, world_poses
+from sim.humans.figure import mocap_bodies, prefix, segment_poses, world_poses
 from sim.humans.gait import Gait
 from sim.humans.motion import MotionModel
 from sim.reid_data.identities import Identity
@@ -101,7 +101,7 @@ class Stage:
         gait = self._gaits[index]
         gait.speed, gait.phase = speed, phase
         kind = self.identities[index].body
-        for name, (pos, quat) in world_poses(kind, gait, pose).items():
+        for name, (pos, quat) in world_poses(segment_poses(kind, gait), pose).items():
             self.data.mocap_pos[self._mocap[index][name]] = pos
             self.data.mocap_quat[self._mocap[index][name]] = quat
 
