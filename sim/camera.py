@@ -7,6 +7,7 @@ never to the segmentation used for ground truth.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -164,8 +165,9 @@ class Renderer:
             self._gl.free()
             self._gl = None
 
-    def __del__(self):
-        if hasattr(self, "_context"):  # (not when __init__ failed)
+    def __del__(self, _finalizing=sys.is_finalizing):  # (bound now: module globals go at exit)
+        # not when __init__ failed, nor at interpreter exit (EGL may be gone; so is the process)
+        if hasattr(self, "_context") and not _finalizing():
             self.close()
 
 
