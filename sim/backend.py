@@ -95,7 +95,8 @@ class SimRobot:
         self._effects = ImageEffects(cam.effects, cam.intrinsics(), np.random.default_rng([seed, 0xCA3]))
         self.last_sent = Command.zero()
         self.seconds = {"physics": 0.0, "render": 0.0, "segmentation": 0.0, "groundtruth": 0.0, "effects": 0.0}
-        """Wall time (s) spent in each part of the simulation, for profiling."""
+        """Wall time (s) spent in each part of the simulation, for profiling: physics (and
+        posing the people), render (the RGB image alone), segmentation, groundtruth, effects."""
 
     @contextmanager
     def _timed(self, part: str):
@@ -182,10 +183,11 @@ class SimRobot:
     def _capture(self) -> None:
         world = self.world
         k = world.camera.intrinsics
-        with self._timed("render"):
+        with self._timed("physics"):  # the scene at the capture: every limb posed
             world.update_people()
             mujoco.mj_kinematics(world.model, world.data)
             mujoco.mj_camlight(world.model, world.data)
+        with self._timed("render"):
             rgb = self._renderer.render_rgb(world.data)
         with self._timed("groundtruth"):
             pose = world.camera_pose()

@@ -68,9 +68,13 @@ def pinned_episode(scenario: str, seconds: float, cores: list[int],
 
 
 def loop_figures(metrics: dict, timing: dict, rgb_ms: float) -> dict:
-    """Wall ms per captured frame of an episode and that as a multiple of ``rgb_ms``."""
+    """Wall ms per captured frame of an episode, that as a multiple of ``rgb_ms`` (x_rgb)
+    and of the episode's own RGB render per frame (x_rgb_in_loop: the same process and
+    minutes, so less moved by other load on the machine than x_rgb)."""
     ms = 1000.0 * timing["wall_seconds"] / max(metrics["frames"], 1)
+    in_loop = timing["sim_ms_per_frame"]["render"]
     return {"ms_per_frame": round(ms, 2), "x_rgb": round(ms / rgb_ms, 2),
+            "rgb_in_loop_ms": round(in_loop, 2), "x_rgb_in_loop": round(ms / in_loop, 2),
             "real_time_factor": timing["real_time_factor"]}
 
 
@@ -97,7 +101,8 @@ def bench_pipeline(scenario_name: str, variant: str, config: str | None, seconds
     print(f"  features / RGB render (median of 40, this process): {features:.2f} / {rgb:.2f} ms "
           f"= {features / rgb:.2f}x")
     loop = loop_figures(m, timing, rgb)
-    print(f"  closed loop, 1 core: {loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render")
+    print(f"  closed loop, 1 core: {loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render "
+          f"({loop['x_rgb_in_loop']:.2f}x its own, {loop['rgb_in_loop_ms']:.1f} ms)")
     return {"scenario": scenario_name, "variant": variant, "config": config, "frames": len(rows),
             "rgb_render_ms": round(rgb, 2),
             "stage_ms_median": {s: round(float(np.median(totals[:, i])), 3) for i, s in enumerate(STAGES)},
@@ -128,5 +133,6 @@ def bench_sim(scenario_name: str, seconds: float) -> dict:
         loop = figures[key] = loop_figures(m, timing, rgb)
         print(f"oracle episode, {label}: real-time factor {timing['real_time_factor']:.2f} "
               f"({m['sim_seconds']:.0f} sim s in {timing['wall_seconds']:.1f} s; ms/frame: {parts}); "
-              f"{loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render")
+              f"{loop['ms_per_frame']:.1f} ms/frame = {loop['x_rgb']:.2f}x the RGB render "
+              f"({loop['x_rgb_in_loop']:.2f}x its own)")
     return figures

@@ -15,6 +15,7 @@ def test_bench_without_argument_runs_both_and_writes_the_ratios(tmp_path, capsys
     for loop, run in loops:
         assert loop["x_rgb"] > 1.0  # a loop renders at least the RGB frame
         assert abs(loop["ms_per_frame"] / run["rgb_render_ms"] - loop["x_rgb"]) < 0.01
+        assert loop["x_rgb_in_loop"] > 1.0 and abs(loop["ms_per_frame"] / loop["rgb_in_loop_ms"] - loop["x_rgb_in_loop"]) < 0.01
     assert set(pipeline["stage_ms_median"]) == {"detect", "features", "track", "reid", "control"}
     assert "x the RGB render" in capsys.readouterr().out
 
