@@ -109,11 +109,10 @@ def outline(parts_world: list[np.ndarray], pose: CameraPose, k: CameraIntrinsics
     bounded = not np.any((n_front < sizes) & (n_ahead > 0))
     hulls = []
     for start, size, count in zip(starts.tolist(), sizes.tolist(), n_front.tolist()):
-        if count == size:
-            hulls.append(cv2.convexHull(uv[start:start + size]).reshape(-1, 2))
-        elif count >= 3:
-            part = uv[start:start + size][front[start:start + size]]
-            hulls.append(cv2.convexHull(part).reshape(-1, 2))
+        if count < 3:
+            continue
+        part = uv[start:start + size]
+        hulls.append(cv2.convexHull(part if count == size else part[front[start:start + size]]).reshape(-1, 2))
     if not hulls:
         return Outline([], None, bounded)
     allpts = np.concatenate(hulls)
