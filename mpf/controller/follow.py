@@ -44,6 +44,12 @@ class FollowConfig:
         doc="forward speed is capped so the robot can stop (at max_acc_v) before the target is "
             "this close (0.65 m: the Dingo's bumper 0.28 m, a body 0.2-0.25 m, 0.15 m to spare)",
         unit="m", range=(0.2, 5.0)))
+    range_margin: float = field(default=0.0, metadata=dict(
+        doc="the stopping caps take a person to be x / (1 + range_margin) ahead when her "
+            "estimate says x (a box width reads people too far more often than too near: "
+            "0.33 is the far-side spread measured on the simulator's people, "
+            "experiments/width_range_error.py); 0: trust the estimate (docs/pipeline.md has "
+            "what 0.33 did)", range=(0.0, 2.0)))
     clearance: float = field(default=0.55, metadata=dict(
         doc="a person other than the target this close to the robot's centre line (the Dingo's "
             "half width 0.26 m + a body 0.25 m + 0.04 m), now or within `lookahead`, caps forward "
@@ -158,8 +164,8 @@ class FollowController:
         """Fastest forward speed v (m/s) that still stops stop_distance short of something
         x m ahead coming closer at ``closing`` m/s, when braking can start only ``delay`` s
         from now (the age of the estimate: a stop that happened since is not yet seen):
-        v delay + v^2 / 2a + closing (delay + v / a) <= gap."""
-        gap = max(x - self.cfg.stop_distance - closing * delay, 0.0)
+        v delay + v^2 / 2a + closing (delay + v / a) <= gap, with x shrunk by range_margin."""
+        gap = max(x / (1.0 + self.cfg.range_margin) - self.cfg.stop_distance - closing * delay, 0.0)
         a = self.limits.max_acc_v
         b = a * delay + closing
         return math.sqrt(b * b + 2.0 * a * gap) - b

@@ -84,7 +84,7 @@ def _cruise(controller, others, t_end=3.0, dt=0.02):
 
 
 def test_another_person_ahead_caps_speed_like_the_target_does():
-    cfg = FollowConfig()
+    cfg = FollowConfig(range_margin=0.0)
     free = _cruise(FollowController(cfg), None)
     assert free.v == pytest.approx(ROBOT.max_v)
     standing = np.array([[0.8, 0.3, 0.0, 0.0]])            # in the lane, 0.8 m ahead
@@ -97,7 +97,7 @@ def test_another_person_ahead_caps_speed_like_the_target_does():
 
 
 def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
-    cfg = FollowConfig()
+    cfg = FollowConfig(range_margin=0.0)
     crossing = np.array([[0.9, 0.9, 0.0, -0.8]])           # beside now, in the lane within lookahead
     assert _cruise(FollowController(cfg), crossing).v == pytest.approx(
         math.sqrt(2 * ROBOT.max_acc_v * (0.9 - cfg.stop_distance)), rel=1e-6)
@@ -109,7 +109,7 @@ def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
 
 
 def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_seen():
-    cfg, age, dt = FollowConfig(), 0.2, 0.02
+    cfg, age, dt = FollowConfig(range_margin=0.0), 0.2, 0.02
     controller, t, cmd = FollowController(cfg), 0.0, None
     standing = np.array([[0.8, 0.3, 0.0, 0.0]])
     while t < 3.0:
@@ -121,6 +121,14 @@ def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_se
 
 
 ROBOT = SafetyConfig()
+
+
+def test_the_stopping_caps_take_people_range_margin_nearer_than_estimated():
+    trusting, wary = FollowConfig(range_margin=0.0), FollowConfig(range_margin=0.33)
+    ahead = np.array([[0.8 * 1.33, 0.0, 0.0, 0.0]])
+    assert _cruise(FollowController(wary), ahead).v == pytest.approx(
+        _cruise(FollowController(trusting), np.array([[0.8, 0.0, 0.0, 0.0]])).v, rel=1e-6)
+    assert _cruise(FollowController(wary), ahead).v < _cruise(FollowController(trusting), ahead).v
 
 
 def test_the_robots_limits_bound_the_controllers_own_caps():
