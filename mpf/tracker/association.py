@@ -10,6 +10,7 @@ tracker).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
@@ -63,8 +64,15 @@ def admits(innovation: Innovation, cfg: AssociationConfig) -> bool:
         return innovation.cost() <= cfg.gate_distance ** 2
     if cfg.gate_floor is not None and innovation.cost() <= cfg.gate_floor ** 2:
         return True
-    dof = len(innovation.residual)
-    return innovation.mahalanobis2() <= chi2.ppf(cfg.gate_probability, dof)
+    return innovation.mahalanobis2() <= chi2_gate(cfg.gate_probability, len(innovation.residual))
+
+
+@lru_cache(maxsize=None)
+def chi2_gate(probability: float, dof: int) -> float:
+    """The chi-square quantile of ``probability`` with ``dof`` degrees of freedom, computed
+    once per pair of arguments (scipy's ppf per track-measurement pair took half of the
+    tracker's time on a 12-person scene)."""
+    return float(chi2.ppf(probability, dof))
 
 
 def assign(cost: np.ndarray, allowed: np.ndarray,
