@@ -54,9 +54,10 @@ class ObservationModel(Protocol):
     """Turns detections into measurements and starts filters from them."""
 
     def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D,
-                others: np.ndarray) -> Any | None:
+                boxes: np.ndarray) -> Any | None:
         """The processed measurement of ``detection``, or None when it gives none;
-        ``others`` (M, 4) are the frame's other boxes (people who may hide part of her)."""
+        ``boxes`` (N, 4) are all of the frame's boxes, its own among them (people who may
+        hide part of her)."""
 
     def start(self, detection: Detection, measurement: Any, camera: CameraModel,
               pose: Pose2D) -> TrackFilter | None:
@@ -111,7 +112,7 @@ class Tracker:
         keep = overlap_keep(boxes, self._overlap)
         measured = []  # (detection index, processed measurement)
         for index in np.flatnonzero(keep):
-            meas = self._model.measure(detections[index], camera, pose, np.delete(boxes, index, axis=0))
+            meas = self._model.measure(detections[index], camera, pose, boxes)
             if meas is not None:
                 measured.append((int(index), meas))
 

@@ -182,8 +182,9 @@ class HeightModel:
         self._cfg = cfg
 
     def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D,
-                others: np.ndarray) -> KeypointMeasurement | None:
-        """Keypoints -> measurement; ``others`` are not needed (a hidden ankle is not a keypoint)."""
+                boxes: np.ndarray) -> KeypointMeasurement | None:
+        """Keypoints -> measurement; the frame's ``boxes`` are not needed (a hidden ankle is
+        not a keypoint)."""
         kp = detection.keypoints
         if kp is None:
             return None

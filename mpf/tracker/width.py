@@ -95,11 +95,11 @@ class WidthModel:
         self._cfg = cfg
 
     def measure(self, detection: Detection, camera: CameraModel, pose: Pose2D,
-                others: np.ndarray) -> GroundMeasurement | EdgeMeasurement | None:
+                boxes: np.ndarray) -> GroundMeasurement | EdgeMeasurement | None:
         box = np.asarray(detection.box, dtype=float)
         if not box[2] > box[0]:
             return None
-        return measure_detection_box(box, camera, pose, self._cfg.observation, others)
+        return measure_detection_box(box, camera, pose, self._cfg.observation, boxes)
 
     def start(self, detection: Detection, measurement: GroundMeasurement | EdgeMeasurement,
               camera: CameraModel, pose: Pose2D) -> WidthFilter | None:

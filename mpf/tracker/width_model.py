@@ -110,10 +110,10 @@ class GroundMeasurement:
 
     def at(self, predicted: np.ndarray | None) -> "GroundMeasurement":
         """The measurement to fuse given a track's (2,) predicted position (None: a new
-        track): ``cov``, or ``far_cov`` when the prediction is the nearer of the two."""
+        track): itself (its ``cov``), or with ``far_cov`` when the prediction is the nearer."""
         if predicted is None or self.far_cov is None or \
                 np.hypot(*(predicted - self.origin)) >= np.hypot(*(self.position - self.origin)):
-            return GroundMeasurement(self.position, self.cov)
+            return self
         return GroundMeasurement(self.position, self.far_cov)
 
 
@@ -199,13 +199,12 @@ def camera_point(box: np.ndarray, camera: CameraModel,
 
 
 def range_cov(x: float, z: float, camera: CameraModel, cfg: WidthObservationConfig,
-              rel_std: float | None = None) -> np.ndarray:
+              rel_std: float) -> np.ndarray:
     """(2, 2) ``noise = "range"`` covariance (m^2) of the optical-frame (x, z) point, with
-    ``rel_std`` (default ``cfg.width_rel_std``) the relative range std of the width."""
+    ``rel_std`` the relative range std of the width (``cfg.width_rel_std`` or ``far_rel_std``)."""
     fx = camera.intrinsics.fx
     d = math.hypot(x, z)
-    rel = cfg.width_rel_std if rel_std is None else rel_std
-    radial = (d * d * cfg.width_px_std / (fx * cfg.real_width)) ** 2 + (d * rel) ** 2
+    radial = (d * d * cfg.width_px_std / (fx * cfg.real_width)) ** 2 + (d * rel_std) ** 2
     tangential = (d * cfg.center_px_std / fx) ** 2
     # the line of sight is the unit vector (x, z) / d; its normal in the x-z plane is (z, -x) / d
     axes = np.array([[x, z], [z, -x]]).T / d
@@ -234,18 +233,20 @@ def measure_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
     if cfg.noise == "constant":
         return GroundMeasurement(position, np.eye(2) * cfg.constant_var)
     to_odom = rot @ _optical_xz_to_base_xy(camera)
-    near, far = (to_odom @ range_cov(x, z, camera, cfg, rel) @ to_odom.T
-                 for rel in (cfg.width_rel_std, cfg.far_rel_std))
+    near = to_odom @ range_cov(x, z, camera, cfg, cfg.width_rel_std) @ to_odom.T
+    if cfg.far_rel_std == cfg.width_rel_std:  # symmetric noise: one covariance for every track
+        return GroundMeasurement(position, near)
+    far = to_odom @ range_cov(x, z, camera, cfg, cfg.far_rel_std) @ to_odom.T
     origin = base_to_odom(camera.mount.translation()[None, :2], pose)[0]
     return GroundMeasurement(position, near, origin, far)
 
 
-def occluded_sides(box: np.ndarray, others: np.ndarray, margin: float) -> tuple[bool, bool]:
-    """Whether the (4,) box's left and right edges lie inside a wider box of ``others``
-    (M, 4), by more than ``margin`` px: there a nearer person hides her, so the edge is
-    that person's, not her silhouette's."""
+def occluded_sides(box: np.ndarray, boxes: np.ndarray, margin: float) -> tuple[bool, bool]:
+    """Whether the (4,) box's left and right edges lie inside a wider box of ``boxes``
+    (M, 4; it may hold the box itself, which is not wider), by more than ``margin`` px:
+    there a nearer person hides her, so the edge is that person's, not her silhouette's."""
     left = right = False
-    for o in np.asarray(others, dtype=float).reshape(-1, 4):
+    for o in np.asarray(boxes, dtype=float).reshape(-1, 4):
         if o[2] - o[0] > box[2] - box[0]:
             left = left or o[0] + margin < box[0] < o[2] - margin
             right = right or o[0] + margin < box[2] < o[2] - margin
@@ -254,15 +255,15 @@ def occluded_sides(box: np.ndarray, others: np.ndarray, margin: float) -> tuple[
 
 def measure_detection_box(box: np.ndarray, camera: CameraModel, pose: Pose2D,
                           cfg: WidthObservationConfig,
-                          others: np.ndarray = np.zeros((0, 4))) -> GroundMeasurement | EdgeMeasurement | None:
+                          boxes: np.ndarray = np.zeros((0, 4))) -> GroundMeasurement | EdgeMeasurement | None:
     """(4,) box -> its measurement under ``cfg.side_cut``: a ``GroundMeasurement``, an
     ``EdgeMeasurement`` for a box cut on one side (by the image's side or, with
-    ``cfg.occluder_cut``, by a wider box of the frame's ``others`` (M, 4) overlapping that
+    ``cfg.occluder_cut``, by a wider box of the frame's ``boxes`` (M, 4) overlapping that
     edge: a nearer person), or None (dropped; also a box cut on both sides when one of
     them is an occluder's: no edge of hers is seen)."""
     k = camera.intrinsics
     margin = max(cfg.side_cut_px, cfg.side_cut_share * float(box[2] - box[0]))
-    hidden_left, hidden_right = occluded_sides(box, others, margin) \
+    hidden_left, hidden_right = occluded_sides(box, boxes, margin) \
         if cfg.occluder_cut and cfg.side_cut != "width" else (False, False)
     cut_left = box[0] <= margin or hidden_left
     cut_right = box[2] >= k.width - margin or hidden_right
