@@ -20,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from mpf.camera import CameraIntrinsics, d435i_intrinsics
-from mpf.tracker.width_model import WidthObservationConfig
+from mpf.camera import CameraModel, CameraMount, d435i_intrinsics
+from mpf.tracker.width_model import WidthObservationConfig, camera_point
 
 
-def range_ratios(groundtruth: Path, intrinsics: CameraIntrinsics, real_width: float,
+def range_ratios(groundtruth: Path, camera: CameraModel, cfg: WidthObservationConfig,
                  side_margin: float, min_visible: float, stride: int) -> list[float]:
     """Measured / true range of every usable ground-truth box in one run's csv."""
     ratios = []
@@ -33,7 +33,7 @@ def range_ratios(groundtruth: Path, intrinsics: CameraIntrinsics, real_width: fl
     if not rows:
         return ratios
     names = sorted(column[:-len(".u_tl")] for column in rows[0] if column.endswith(".u_tl"))
-    k = intrinsics
+    k = camera.intrinsics
     for row in rows[::stride]:
         robot = float(row["robot_x"]), float(row["robot_y"])
         for name in names:
@@ -44,8 +44,7 @@ def range_ratios(groundtruth: Path, intrinsics: CameraIntrinsics, real_width: fl
                 continue
             if not u_br > u_tl or u_tl <= side_margin or u_br >= k.width - side_margin or visible < min_visible:
                 continue
-            left, right = math.atan((u_tl - k.cx) / k.fx), math.atan((u_br - k.cx) / k.fx)
-            measured = (real_width / 2) / math.sin((right - left) / 2)
+            measured = math.hypot(*camera_point(np.array([u_tl, 0.0, u_br, 0.0]), camera, cfg))
             true = math.hypot(float(row[f"{name}.x"]) - robot[0], float(row[f"{name}.y"]) - robot[1])
             ratios.append(measured / true)
     return ratios
@@ -60,15 +59,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--min-visible", type=float, default=0.1, help="least visible fraction")
     parser.add_argument("--stride", type=int, default=3, help="read every n-th frame")
     args = parser.parse_args(argv)
-    intrinsics = d435i_intrinsics(args.width, args.height)
-    real_width = WidthObservationConfig().real_width
+    camera = CameraModel(d435i_intrinsics(args.width, args.height), CameraMount())
+    cfg = WidthObservationConfig(range_model="cylinder")
     ratios = np.array([r for run in args.runs for r in range_ratios(
-        run / "groundtruth.csv", intrinsics, real_width, args.side_margin, args.min_visible, args.stride)])
+        run / "groundtruth.csv", camera, cfg, args.side_margin, args.min_visible, args.stride)])
     if len(ratios) == 0:
         raise SystemExit("no usable boxes in the given runs")
     logs = np.log(ratios / np.median(ratios))
     quantiles = np.quantile(ratios, [0.05, 0.25, 0.5, 0.75, 0.95])
-    print(f"boxes: {len(ratios)} from {len(args.runs)} runs (real_width {real_width} m)")
+    print(f"boxes: {len(ratios)} from {len(args.runs)} runs (real_width {cfg.real_width} m)")
     print("measured / true range, quantiles 5/25/50/75/95 %: " + " ".join(f"{q:.3f}" for q in quantiles))
     print(f"near-side relative std (lower semi-deviation of log): {math.sqrt(2 * np.mean(np.minimum(logs, 0) ** 2)):.3f}")
     print(f"far-side relative std (upper semi-deviation of log): {math.sqrt(2 * np.mean(np.maximum(logs, 0) ** 2)):.3f}")
