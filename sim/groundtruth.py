@@ -9,6 +9,7 @@ the image both lower it.
 """
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import cv2
@@ -156,6 +157,14 @@ def _union(a: Rect, b: Rect) -> Rect:
     return min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])
 
 
+def _mergeable(regions: list[Rect]) -> tuple[int, int] | None:
+    """The first pair (a < b) whose bounding rectangle adds at most MERGE_PIXELS, or None."""
+    for a, b in itertools.combinations(range(len(regions)), 2):
+        if _area(_union(regions[a], regions[b])) <= _area(regions[a]) + _area(regions[b]) + MERGE_PIXELS:
+            return a, b
+    return None
+
+
 def render_regions(shapes: list[Outline], k: CameraIntrinsics) -> tuple[list[Rect], list[int]]:
     """Image rectangles that hold every pixel a person can cover, and per person the
     index of the one holding her outline's box plus REGION_MARGIN (-1: not in view).
@@ -177,19 +186,10 @@ def render_regions(shapes: list[Outline], k: CameraIntrinsics) -> tuple[list[Rec
         if rect[0] < rect[2] and rect[1] < rect[3]:
             regions.append(rect)
             members.append([i])
-    merged = True
-    while merged:
-        merged = False
-        for a in range(len(regions)):
-            for b in range(a + 1, len(regions)):
-                union = _union(regions[a], regions[b])
-                if _area(union) <= _area(regions[a]) + _area(regions[b]) + MERGE_PIXELS:
-                    regions[a], members[a] = union, members[a] + members.pop(b)
-                    regions.pop(b)
-                    merged = True
-                    break
-            if merged:
-                break
+    while (pair := _mergeable(regions)) is not None:
+        a, b = pair
+        regions[a], members[a] = _union(regions[a], regions[b]), members[a] + members[b]
+        del regions[b], members[b]
     owner = [-1] * len(shapes)
     for r, people in enumerate(members):
         for i in people:
