@@ -105,6 +105,12 @@ class World:
             set_light_scale(self.model, self.layout, scale)
             self._light_scale = scale
 
+    def pose_limbs(self) -> None:
+        """Pose every person's limbs as of the last ``update_people`` (for a render after
+        updates with ``visual=False``)."""
+        for person in self.people:
+            person.pose_limbs()
+
     @property
     def light_scale(self) -> float:
         """Current light level relative to the arena's base lighting."""

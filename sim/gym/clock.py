@@ -52,7 +52,7 @@ class FrameClock:
                 world.step(target - self._step)
                 self._step = target
             if control_at <= target:
-                world.update_people()
+                world.update_people(visual=False)  # nothing is rendered: the physics' bodies only
                 control_step(world.time)
                 self._ticks += 1
                 t = self._ticks * self._control_dt

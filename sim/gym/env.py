@@ -232,6 +232,7 @@ class PersonFollowingEnv(gym.Env):
         world = self.world
         if self._renderer is None:
             self._renderer = Renderer(world.model, world.scenario.camera, world.scenario.arena.lighting.shadows)
+        world.pose_limbs()
         mujoco.mj_kinematics(world.model, world.data)
         mujoco.mj_camlight(world.model, world.data)
         return self._renderer.render_rgb(world.data)

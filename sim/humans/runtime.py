@@ -98,6 +98,11 @@ class Person:
         self._t = t
         self._place(t, visual)
 
+    def pose_limbs(self) -> None:
+        """Pose every limb at the gait state of the last update (before a render that
+        follows updates with ``visual=False``); moves nothing in time."""
+        self._place(self._t)
+
     def pose(self) -> Pose2D:
         """Planar pose (world: m, rad)."""
         return self.motion.state.pose

@@ -142,9 +142,10 @@ class KinematicWorld:
         self._obstacle_contact = contact
         self._steps += n
 
-    def update_people(self) -> None:
+    def update_people(self, visual: bool = True) -> None:
         """Move every person to her pose at the current time (scripted, or steered around
-        the robot and the others: sim.humans.crowd)."""
+        the robot and the others: sim.humans.crowd). ``visual`` is World's: these people
+        have no limbs to pose."""
         x, y, yaw = self.robot.base_pose()
         v = self.robot.rates[0]
         self.crowd.advance(self.time, x, y, v * math.cos(yaw), v * math.sin(yaw))

@@ -127,6 +127,28 @@ def test_rendering_in_state_mode_does_not_change_the_episode(walk_scene):
     assert all(same(a, b) for a, b in zip(plain[0], rendered))
 
 
+def test_state_mode_renders_the_limbs_where_the_gait_has_them(tmp_path):
+    """The state mode poses only the physics' bodies while stepping; render() poses the
+    limbs first, so the image is the one a full pose at that instant gives."""
+    scene = scenes.write(tmp_path, scenes.scenario(
+        [scenes.person("mia", 2.0, 0.3, body="mesh", path=[{"to": [6.0, 0.3], "speed": 1.2}])],
+        duration=3.0, camera={"resolution": [320, 180]}))
+    env = gym.make(ID, scenario=str(scene), obs_mode="state", render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(12):
+        env.step(np.zeros(2, np.float32))
+    world = env.unwrapped.world
+    mia = world.people[0]
+    before = {i: world.data.mocap_pos[i].copy() for i in mia._mocap.values()}
+    image = env.render()
+    moved = [i for i, pos in before.items() if not np.array_equal(pos, world.data.mocap_pos[i])]
+    mia.update(world.time)  # the full pose at the same instant: nothing moves any more
+    again = env.render()
+    env.close()
+    assert len(moved) >= 4  # the limbs were left behind by the stepping and posed by render()
+    assert np.array_equal(image, again)
+
+
 def test_reward_terms_add_up_and_episode_truncates_at_duration(walk_scene):
     env = gym.make(ID, scenario=walk_scene, obs_mode="state")
     env.reset(seed=0)
