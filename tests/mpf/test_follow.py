@@ -108,6 +108,21 @@ def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
     assert coming < still
 
 
+def test_a_target_walking_back_toward_the_robot_brakes_it_as_another_person_would():
+    cfg = FollowConfig(range_margin=0.0, feedforward=0.0, distance=0.3, distance_pid=PidGains(kp=20.0))
+
+    def settle(velocity):
+        controller, cmd = FollowController(cfg), None
+        for k in range(1, 151):
+            cmd = controller.step(k * 0.02, TargetInBase(k * 0.02, np.array([0.9, 0.0]), velocity))
+        return cmd.v
+    gap = 0.9 - cfg.stop_distance
+    assert settle(np.array([0.0, 0.0])) == pytest.approx(math.sqrt(2 * ROBOT.max_acc_v * gap), rel=1e-6)
+    assert settle(np.array([-1.0, 0.0])) == pytest.approx(
+        math.sqrt(1.0 + 2 * ROBOT.max_acc_v * gap) - 1.0, rel=1e-6)
+    assert settle(np.array([1.0, 0.0])) == settle(np.array([0.0, 0.0]))  # walking away: no closing
+
+
 def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_seen():
     cfg, age, dt = FollowConfig(range_margin=0.0), 0.2, 0.02
     controller, t, cmd = FollowController(cfg), 0.0, None
