@@ -28,7 +28,7 @@ demo: setup
 
 test: setup
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict -q -d runs/site
-	$(BIN)/python -m pytest -n 2 -q -m "not realtime"
+	$(BIN)/python -m pytest -n 2 --dist worksteal -q -m "not realtime"
 	$(BIN)/python -m pytest -q -p no:xdist -m realtime
 
 regress: setup
