@@ -8,6 +8,7 @@ DIR/sim_reid.onnx with the torch/onnxruntime parity check, write the card DIR/si
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 HELP = "render simulated people, train the sim_reid re-ID descriptor on them, export it to ONNX"
 
@@ -22,6 +23,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=8000, help="training steps (default 8000)")
     parser.add_argument("--batch-ids", type=int, default=16, help="identities per batch (default 16)")
     parser.add_argument("--batch-views", type=int, default=4, help="crops per identity in a batch (default 4)")
+    parser.add_argument("--widths", type=int, nargs=4, default=None, metavar="C",
+                        help="channels of the net after its stem and its three downsampling stages "
+                             "(default 24 48 96 192)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the data set and the training (default 0)")
     parser.add_argument("--jobs", type=int, default=1, help="rendering processes (default 1; same bytes for any)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads of the training (default 1)")
@@ -55,6 +59,8 @@ def run(args: argparse.Namespace) -> int:
 
     for name in ("identities", "views", "steps", "batch_ids", "batch_views", "jobs", "threads"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))
+    for width in args.widths or ():
+        _positive("--widths", width)
     out = Path(args.out)
     if args.data is not None:
         data = [Path(p) for p in args.data]
@@ -75,6 +81,8 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = TrainConfig(steps=args.steps, p=args.batch_ids, k=args.batch_views, seed=args.seed,
                       threads=args.threads)
+    if args.widths is not None:
+        cfg = dataclasses.replace(cfg, widths=tuple(args.widths))
     facts = train_and_export(data, out, cfg, progress=not args.quiet)
     print(f"trained {facts['training steps']} steps in {facts['training time']}; ONNX parity "
           f"(max abs diff torch vs onnxruntime) {facts['ONNX parity (max abs diff)']} -> {out / 'sim_reid.onnx'}")

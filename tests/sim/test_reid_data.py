@@ -73,3 +73,21 @@ def test_train_descriptor_end_to_end(tmp_path):
     before = (out / "sim_reid.onnx").read_bytes()
     assert main(argv) == 0  # a rerun finds the data set and the finished checkpoint
     assert (out / "sim_reid.onnx").read_bytes() == before
+
+
+def test_train_descriptor_builds_the_widths_it_is_given_and_rejects_a_zero_width(tmp_path, capsys):
+    pytest.importorskip("torch")
+    pytest.importorskip("onnx")
+    from mpf.cli import main
+    from mpf.perception.onnx_descriptor import OnnxDescriptor, SimReidConfig
+
+    out = tmp_path / "run"
+    argv = ["train-descriptor", "--out", str(out), "--identities", "5", "--views", "2", "--steps", "1",
+            "--batch-ids", "4", "--batch-views", "2", "--widths", "8", "16", "16", "24", "--quiet"]
+    assert main(argv) == 0
+    assert "widths 8-16-16-24" in (out / "sim_reid.md").read_text()
+    descriptor = OnnxDescriptor(SimReidConfig(model_path=str(out / "sim_reid.onnx")))
+    image = np.zeros((360, 640, 3), np.uint8)
+    assert descriptor.extract(image, np.array([[10, 20, 110, 300.0]])).shape == (1, descriptor.dim)
+    assert main(argv[:-6] + ["--widths", "8", "0", "16", "24", "--quiet"]) == 2
+    assert "--widths" in capsys.readouterr().err

@@ -58,7 +58,8 @@ def train_and_export(data_paths: list[Path], out: Path, cfg: TrainConfig, progre
                     f"{data.crops.shape[2]}x{data.crops.shape[1]} px",
         "data render time": _minutes(render_seconds),
         "network": f"SimReidNet (mpf/perception/sim_reid_net.py), {parameter_count(result.net) / 1e6:.3f} M "
-                   "parameters, depthwise-separable, global + 4 stripe pooling, BN neck",
+                   f"parameters, depthwise-separable, widths {'-'.join(map(str, cfg.widths))}, "
+                   "global + 4 stripe pooling, BN neck",
         "embedding length": result.net.dim,
         "model file": f"{model.stat().st_size / 1e6:.2f} MB (ONNX opset 17)",
         "loss": f"identity cross-entropy (label smoothing {cfg.smoothing}) + batch-hard triplet "

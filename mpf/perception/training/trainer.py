@@ -26,7 +26,7 @@ from torch import nn
 
 from mpf.configio import ConfigError
 from mpf.perception.boxes import imagenet_normalise
-from mpf.perception.sim_reid_net import EMBEDDING_DIM, SimReidNet
+from mpf.perception.sim_reid_net import EMBEDDING_DIM, WIDTHS, SimReidNet
 from mpf.perception.training.augment import augment
 from mpf.perception.training.data import Crops, GroupBatches
 from mpf.perception.training.losses import batch_hard_triplet, identity_loss
@@ -48,6 +48,8 @@ class TrainConfig:
     margin: float = field(default=0.3, metadata=dict(doc="triplet margin (distance of unit rows)"))
     smoothing: float = field(default=0.1, metadata=dict(doc="label smoothing of the identity loss"))
     dim: int = field(default=EMBEDDING_DIM, metadata=dict(doc="embedding length"))
+    widths: tuple[int, ...] = field(default=WIDTHS, metadata=dict(
+        doc="channels after the stem and after each of the three downsampling stages"))
     seed: int = 0
     checkpoint_every: int = 250
     threads: int = field(default=1, metadata=dict(doc="torch CPU threads"))
@@ -93,7 +95,7 @@ def train(data: Crops, out: Path, cfg: TrainConfig, progress: bool = True,
     out.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
-    net = SimReidNet(cfg.dim)
+    net = SimReidNet(cfg.dim, cfg.widths)
     head = nn.Linear(cfg.dim, data.classes, bias=False)
     params = list(net.parameters()) + list(head.parameters())
     opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
