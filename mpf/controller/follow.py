@@ -42,7 +42,8 @@ class FollowConfig:
         unit="rad/s^2", range=(0.01, 2.0)))
     stop_distance: float = field(default=0.65, metadata=dict(
         doc="forward speed is capped so the robot can stop (at max_acc_v) before the target, "
-            "counting her closing speed, is this close (0.65 m: the Dingo's bumper 0.28 m, a body 0.2-0.25 m, 0.15 m to spare)",
+            "counting her closing speed, is this close (0.65 m: the Dingo's bumper 0.28 m, "
+            "a body 0.2-0.25 m, 0.15 m to spare)",
         unit="m", range=(0.2, 5.0)))
     range_margin: float = field(default=0.0, metadata=dict(
         doc="the stopping caps take a person to be x / (1 + range_margin) ahead when her "
@@ -153,8 +154,9 @@ class FollowController:
         v = self._distance.step(x - cfg.distance, dt)
         closing = 0.0
         if target.velocity is not None:
-            v += cfg.feedforward * float(target.velocity[0])
-            closing = max(-float(target.velocity[0]), 0.0)
+            vx = float(target.velocity[0])
+            v += cfg.feedforward * vx
+            closing = max(-vx, 0.0)
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
         v = min(v, self._stopping_speed(x, closing, age))
