@@ -57,9 +57,9 @@ class World:
         add_dingo(spec, scenario.robot)
         add_camera(spec, CAMERA_LINK_BODY, scenario.camera)
         rng = np.random.default_rng([seed, 0xA99])
-        appearances = person_appearances(scenario, rng)
+        self.appearances = person_appearances(scenario, rng)  # name -> resolved clothes
         for person in scenario.people:
-            add_person(spec, person, appearances[person.name])
+            add_person(spec, person, self.appearances[person.name])
         self.model = spec.compile()
         # MuJoCo's near clip is znear * extent: keep it at NEAR_CLIP metres, not tens of cm
         self.model.vis.map.znear = NEAR_CLIP / self.model.stat.extent
