@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 from mpf.logio import write_text_atomic  # noqa: E402
 from mpf.perception.features import FeatureConfig, make_feature_extractor  # noqa: E402
 from mpf.perception.onnx_descriptor import SHIPPED_MODEL, SimReidConfig  # noqa: E402
-from mpf.perception.training.metrics import retrieval_metrics  # noqa: E402
+from mpf.perception.training.metrics import per_query, retrieval_metrics  # noqa: E402
 
 RESULTS = Path("experiments/results/descriptor")
 DESCRIPTORS = ("sim_reid", "mobilenetv2", "color_histogram")
@@ -68,6 +68,29 @@ def evaluate(features: np.ndarray, labels: np.ndarray, similarity: np.ndarray,
     return out
 
 
+CONDITIONS = ("every crop", "clean", "cut by the image side", "occluded", "clean vs clean gallery")
+"""Independent-band query subsets of ``by_condition``: clean = at least 95 % unoccluded and
+not cut by the image side; occluded = less than 80 % unoccluded; the last one also removes
+every crop that is not clean from the gallery."""
+
+
+def by_condition(features: np.ndarray, labels: np.ndarray, meta: dict[str, np.ndarray],
+                 independent: np.ndarray) -> dict[str, tuple[float, float]]:
+    """(share of the independent band's crops, mAP of those queries) per ``CONDITIONS``."""
+    clean = (meta["unoccluded"] >= 0.95) & ~meta["side_cut"]
+    masks = {"every crop": np.ones(len(labels), bool), "clean": clean, "cut by the image side": meta["side_cut"],
+             "occluded": meta["unoccluded"] < 0.8}
+    _, ap, query = per_query(features[independent], labels[independent])
+    out = {}
+    for name, mask in masks.items():
+        chosen = mask[independent][query]
+        out[name] = (float(mask[independent].mean()), float(ap[chosen].mean()) if chosen.any() else float("nan"))
+    both = independent & clean
+    out["clean vs clean gallery"] = (float(both.sum() / independent.sum()),
+                                     retrieval_metrics(features[both], labels[both])[1])
+    return out
+
+
 def speed_ms(extractor, crops: np.ndarray, repeats: int = 200) -> float:
     """Median ms of one ``extract`` of 4 boxes (about 100 x 250 px) in a 640x360 frame."""
     import cv2
@@ -86,7 +109,7 @@ def speed_ms(extractor, crops: np.ndarray, repeats: int = 200) -> float:
     return 1000.0 * float(np.median(times))
 
 
-def markdown(results: dict, speeds: dict, info: dict, model: Path) -> str:
+def markdown(results: dict, speeds: dict, info: dict, model: Path, conditions: dict) -> str:
     head = "| descriptor | " + " | ".join(f"{b} rank-1 | {b} mAP" for b in BANDS) + " | ms / 4 crops |"
     rule = "|---" * (2 * len(BANDS) + 2) + "|"
     rows = [f"| {name} | " + " | ".join(f"{r[b][0]:.3f} | {r[b][1]:.3f}" for b in BANDS)
@@ -99,7 +122,14 @@ def markdown(results: dict, speeds: dict, info: dict, model: Path) -> str:
         "and their look-alikes at s; overall: all). sim_reid model: "
         f"`{model.name}`. Speed: median ms of one call describing 4 boxes of a 640x360 frame (crop, "
         "resize, normalise, net), one thread (onnxruntime for sim_reid, torch for mobilenetv2), same run.",
-        "", head, rule, *rows])
+        "", head, rule, *rows, "",
+        "Independent band by crop condition (mAP of the queries in each condition against the whole "
+        "gallery; clean = at least 95 % unoccluded and not cut by the image side, occluded = under "
+        "80 % unoccluded; the last row also leaves every crop that is not clean out of the gallery):", "",
+        "| condition | share of crops | " + " | ".join(f"{name} mAP" for name in conditions) + " |",
+        "|---" * (len(conditions) + 2) + "|",
+        *[f"| {c} | {next(iter(conditions.values()))[c][0]:.2f} | "
+          + " | ".join(f"{r[c][1]:.3f}" for r in conditions.values()) + " |" for c in CONDITIONS]])
 
 
 def plot(results: dict, path: Path) -> None:
@@ -153,15 +183,18 @@ def main() -> None:
     configs = {"sim_reid": FeatureConfig(kind="sim_reid", sim_reid=SimReidConfig(model_path=str(args.model))),
                "mobilenetv2": FeatureConfig(kind="mobilenetv2"),
                "color_histogram": FeatureConfig(kind="color_histogram")}
-    results, speeds = {}, {}
+    results, speeds, conditions = {}, {}, {}
+    independent = band_members(similarity, group_of, "independent")[data.labels]
     for name in DESCRIPTORS:
         extractor = make_feature_extractor(configs[name])
-        results[name] = evaluate(describe(extractor, data.crops), data.labels, similarity, group_of)
+        features = describe(extractor, data.crops)
+        results[name] = evaluate(features, data.labels, similarity, group_of)
+        conditions[name] = by_condition(features, data.labels, data.meta, independent)
         speeds[name] = speed_ms(extractor, data.crops)
         print(name, {b: tuple(round(v, 3) for v in r) for b, r in results[name].items()},
               f"{speeds[name]:.2f} ms / 4 crops", flush=True)
     info = dict(data.info, bases=args.bases)
-    text = markdown(results, speeds, info, args.model)
+    text = markdown(results, speeds, info, args.model, conditions)
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(
         args.out / "descriptor_eval.md", "# Appearance descriptors on held-out rendered identities\n\n"
