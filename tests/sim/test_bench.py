@@ -10,11 +10,15 @@ def test_bench_without_argument_runs_both_and_writes_the_ratios(tmp_path, capsys
     figures = json.loads(out.read_text())
     assert set(figures) == {"sim", "pipeline"}
     sim, pipeline = figures["sim"], figures["pipeline"]
-    assert sim["rgb_render_ms"] > 0 and pipeline["rgb_render_ms"] > 0
+    assert sim["rgb_render_ms"] > 0 and pipeline["rgb_render_ms"] > 0 and sim["rgb_render_ms_2_cores"] > 0
+    # each loop against the floor on its own cores
+    assert sim["oracle_1_core"]["rgb_floor_ms"] == sim["rgb_render_ms"]
+    assert pipeline["loop_1_core"]["rgb_floor_ms"] == pipeline["rgb_render_ms"]
+    assert sim["oracle_2_cores"]["rgb_floor_ms"] == sim["rgb_render_ms_2_cores"]
     loops = [(sim["oracle_1_core"], sim), (sim["oracle_2_cores"], sim), (pipeline["loop_1_core"], pipeline)]
     for loop, run in loops:
         assert loop["x_rgb"] > 1.0  # a loop renders at least the RGB frame
-        assert abs(loop["ms_per_frame"] / run["rgb_render_ms"] - loop["x_rgb"]) < 0.01
+        assert abs(loop["ms_per_frame"] / loop["rgb_floor_ms"] - loop["x_rgb"]) < 0.01
         assert loop["x_rgb_in_loop"] > 1.0 and abs(loop["ms_per_frame"] / loop["rgb_in_loop_ms"] - loop["x_rgb_in_loop"]) < 0.01
     assert set(pipeline["stage_ms_median"]) == {"detect", "features", "track", "reid", "control"}
     assert "x the RGB render" in capsys.readouterr().out
