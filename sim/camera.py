@@ -150,8 +150,12 @@ class Renderer:
             mujoco.mjr_render(rect, scene, self._context)
             colour = np.empty((v1 - v0, u1 - u0, 3), np.uint8)
             mujoco.mjr_readPixels(colour, None, rect, self._context)
-            colour = colour[::-1].astype(np.int32)  # OpenGL rows run bottom-up
-            out.append(lut[colour[..., 0] | (colour[..., 1] << 8) | (colour[..., 2] << 16)])
+            colour = colour[::-1]  # OpenGL rows run bottom-up
+            if len(lut) <= 256:  # every segid + 1 fits the red byte; green and blue are 0
+                out.append(lut[colour[..., 0]])
+            else:
+                colour = colour.astype(np.int32)
+                out.append(lut[colour[..., 0] | (colour[..., 1] << 8) | (colour[..., 2] << 16)])
         return out
 
     def close(self) -> None:
