@@ -13,6 +13,7 @@ import numpy as np
 
 from mpf.configio import ConfigError, load, read_yaml, resolve
 from sim.arenas import ArenaConfig, ArenaLayout
+from sim.arenas.layout import OUTSIDE
 from sim.camera import CameraConfig
 from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
@@ -140,18 +141,25 @@ def _check_references(s: Scenario, source: str) -> None:
             cursor = s.people[names.index(cursor.like)]
 
 
+def _inside(hit: str, margin: float) -> str:
+    """How a point that ``contains_obstacle`` flagged with ``hit`` is placed."""
+    if hit == OUTSIDE:
+        return f"is off the arena's floor (beyond its walls or within {margin:g} m of them)"
+    return f"is inside {hit} (or within {margin:g} m of it)"
+
+
 def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
     """Start poses and waypoints of a resolved scenario must be clear of obstacles."""
     start = np.array([s.robot.start.x, s.robot.start.y])
     hit = layout.contains_obstacle(start, 0.3)
     if hit:
-        raise ConfigError(source, "robot.start", f"({start[0]:.2f}, {start[1]:.2f}) is inside {hit}")
+        raise ConfigError(source, "robot.start", f"({start[0]:.2f}, {start[1]:.2f}) {_inside(hit, 0.3)}")
     for i, person in enumerate(s.people):
         here = np.array([person.start.x, person.start.y])
         hit = layout.contains_obstacle(here, PERSON_CLEARANCE)
         if hit:
             raise ConfigError(source, f"people[{i}].start",
-                              f"({here[0]:.2f}, {here[1]:.2f}) is inside {hit}")
+                              f"({here[0]:.2f}, {here[1]:.2f}) {_inside(hit, PERSON_CLEARANCE)}")
         for j, step in enumerate(person.path):
             if not hasattr(step, "to"):
                 continue
@@ -159,11 +167,12 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
             where = f"people[{i}].path[{j}].to"
             hit = layout.contains_obstacle(there, PERSON_CLEARANCE)
             if hit:
-                raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] is inside {hit}")
+                raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] {_inside(hit, PERSON_CLEARANCE)}")
             hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
             if hit:
+                through = "leaves the arena's floor" if hit == OUTSIDE else f"goes through {hit}"
                 raise ConfigError(source, where, f"the walk from ({here[0]:.2f}, {here[1]:.2f}) to "
-                                  f"[{there[0]:.2f}, {there[1]:.2f}] goes through {hit}")
+                                  f"[{there[0]:.2f}, {there[1]:.2f}] {through}")
             here = there
 
 
