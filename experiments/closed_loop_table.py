@@ -4,8 +4,8 @@
     .venv/bin/python -m experiments.closed_loop_table --scenarios corridor1 room lab_corridor \\
         --variants WIDTH_GRR GRR_ST_64 --seeds 0 1 2 --write experiments/results/closed_loop/paper.md
 
-Each row is one `mpf run SCENARIO --pipeline VARIANT --seed N` episode; the runs'
-folders stay under --out for inspection. The oracle row follows the true target.
+Each row is one `mpf run SCENARIO --pipeline VARIANT --seed N [--config FILE]` episode;
+the runs' folders stay under --out for inspection. The oracle row follows the true target.
 With --write the table is also written to that file (atomically).
 """
 from __future__ import annotations
@@ -24,15 +24,15 @@ COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds"
            "mean_follow_distance_error_m", "distance_error_m_median", "box_center_error_px_median")
 
 
-def run_one(job: tuple[str, str, int, str]) -> dict:
-    scenario, variant, seed, out = job
+def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
+    scenario, variant, seed, out, config = job
     os.environ.setdefault("MUJOCO_GL", "egl")
     from mpf.cli import main
 
     folder = Path(out) / f"{scenario}_{variant}_{seed}"
     args = ["run", scenario, "--out", str(folder), "--seed", str(seed), "--quiet", "--overwrite"]
     if variant != "oracle":
-        args += ["--pipeline", variant]
+        args += ["--pipeline", variant] + (["--config", config] if config else [])
     main(args)
     return json.loads((folder / "metrics.json").read_text())
 
@@ -55,10 +55,11 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default="runs/table")
     parser.add_argument("--write", type=Path, help="also write the table to this markdown file")
+    parser.add_argument("--config", help="pipeline YAML config for every pipeline variant (as for mpf run --config)")
     args = parser.parse_args()
-    jobs = [(s, v, seed, args.out) for s in args.scenarios for v in args.variants for seed in args.seeds]
+    jobs = [(s, v, seed, args.out, args.config) for s in args.scenarios for v in args.variants for seed in args.seeds]
     with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip([(s, v, seed) for s, v, seed, _ in jobs], pool.map(run_one, jobs)))
+        results = dict(zip([(s, v, seed) for s, v, seed, _, _ in jobs], pool.map(run_one, jobs)))
     text = table(results)
     print(text)
     if args.write:
