@@ -16,6 +16,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from mpf.cli import main as mpf_main  # first: it keeps numpy's BLAS on one thread in the workers
 from mpf.logio import write_text_atomic
 
 SCENARIOS = ("default", "close_range", "pass_and_return", "room_lookalike")
@@ -27,13 +28,11 @@ COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds"
 def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
     scenario, variant, seed, out, config = job
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from mpf.cli import main
-
     folder = Path(out) / f"{scenario}_{variant}_{seed}"
     args = ["run", scenario, "--out", str(folder), "--seed", str(seed), "--quiet", "--overwrite"]
     if variant != "oracle":
         args += ["--pipeline", variant] + (["--config", config] if config else [])
-    main(args)
+    mpf_main(args)
     return json.loads((folder / "metrics.json").read_text())
 
 

@@ -6,11 +6,18 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from importlib.metadata import entry_points
 from types import ModuleType
 
-from mpf.configio import ConfigError, MissingExtra
+# numpy's BLAS on one thread unless the user chose: the pipeline's matrices are small
+# (ridge fits of <= 128 x 512), and a thread pool on a loaded machine stalls a 0.5 ms fit
+# for 100-200 ms (p99 101 ms against 8.8 ms single-threaded, 2 cores with 2 episodes
+# running). Set before anything imports numpy.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from mpf.configio import ConfigError, MissingExtra  # noqa: E402
 
 EXIT_BAD_INPUT = 2
 EXTRA_OF = {"mujoco": "sim", "gymnasium": "sim", "trimesh": "sim", "optuna": "tune", "torch": "torch",

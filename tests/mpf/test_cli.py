@@ -7,6 +7,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 from mpf.cli import BUILTIN_COMMANDS, ENTRY_POINT_GROUP, build_parser, command_modules
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,3 +74,13 @@ def test_a_missing_simulator_still_runs_a_robot_command_and_names_the_extra_for_
     assert done.returncode == 2, done.stderr
     assert done.stderr.strip() == ("mpf regress: error: mpf regress needs the [sim] extra (mujoco is not installed): "
                                    "pip install 'mpf-testbed[sim]'")
+
+
+@pytest.mark.parametrize("preset, expected", [(None, "1"), ("4", "4")])
+def test_the_command_keeps_numpys_blas_on_one_thread_unless_the_user_chose(preset, expected):
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    code = "import mpf.cli, os, numpy; print(os.environ['OPENBLAS_NUM_THREADS'])"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == expected
