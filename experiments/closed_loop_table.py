@@ -4,7 +4,8 @@
     .venv/bin/python -m experiments.closed_loop_table --scenarios corridor1 room lab_corridor \\
         --variants WIDTH_GRR GRR_ST_64 --seeds 0 1 2 --write experiments/results/closed_loop/paper.md
 
-Each row is one `mpf run SCENARIO --pipeline VARIANT --seed N [--config FILE]` episode;
+Each row is one `mpf run SCENARIO --pipeline VARIANT --seed N [--config FILE]` episode
+(SCENARIO: a built-in name or a scene file, shown by its stem);
 the runs' folders stay under --out for inspection. The oracle row follows the true target.
 With --write the table is also written to that file (atomically).
 """
@@ -28,7 +29,7 @@ COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds"
 def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
     scenario, variant, seed, out, config = job
     os.environ.setdefault("MUJOCO_GL", "egl")
-    folder = Path(out) / f"{scenario}_{variant}_{seed}"
+    folder = Path(out) / f"{Path(scenario).stem}_{variant}_{seed}"
     args = ["run", scenario, "--out", str(folder), "--seed", str(seed), "--quiet", "--overwrite"]
     if variant != "oracle":
         args += ["--pipeline", variant] + (["--config", config] if config else [])
@@ -42,7 +43,8 @@ def table(results: dict[tuple[str, str, int], dict]) -> str:
              "|---|---|---|" + "---|" * len(COLUMNS)]
     for (scenario, variant, seed), m in results.items():
         cells = ["" if m.get(c) is None else str(m[c]) for c in COLUMNS]
-        lines.append(f"| {scenario} | {variant} | {seed} | " + " | ".join(cells) + " |")
+        name = Path(scenario).stem if scenario.endswith(".yaml") else scenario
+        lines.append(f"| {name} | {variant} | {seed} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
