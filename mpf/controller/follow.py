@@ -46,11 +46,15 @@ class FollowConfig:
             "a body 0.2-0.25 m, 0.15 m to spare)",
         unit="m", range=(0.2, 5.0)))
     range_margin: float = field(default=0.0, metadata=dict(
-        doc="the stopping caps take a person to be x / (1 + range_margin) ahead when her "
+        doc="the target's stopping cap takes her to be x / (1 + range_margin) ahead when her "
             "estimate says x (a box width reads people too far more often than too near: "
             "0.33 is the far-side spread measured on the simulator's people, "
-            "experiments/width_range_error.py); 0: trust the estimate (docs/pipeline.md has "
-            "what 0.33 did)", range=(0.0, 2.0)))
+            "experiments/width_range_error.py; 1.1 covers a person seen side-on); 0: trust the "
+            "estimate and follow as close as `distance` (docs/pipeline.md has what 0.33 and 1.1 did)",
+        range=(0.0, 2.0)))
+    others_range_margin: float = field(default=0.0, metadata=dict(
+        doc="the same for the caps from the other people in the robot's lane",
+        range=(0.0, 2.0)))
     clearance: float = field(default=0.55, metadata=dict(
         doc="a person other than the target this close to the robot's centre line (the Dingo's "
             "half width 0.26 m + a body 0.25 m + 0.04 m), now or within `lookahead`, caps forward "
@@ -159,17 +163,17 @@ class FollowController:
             closing = max(-vx, 0.0)
         if abs(bearing) >= cfg.drive_bearing:
             v = 0.0
-        v = min(v, self._stopping_speed(x, closing, age))
+        v = min(v, self._stopping_speed(x, closing, age, cfg.range_margin))
         if not cfg.reverse:
             v = max(v, 0.0)
         return Command(v, w)
 
-    def _stopping_speed(self, x: float, closing: float = 0.0, delay: float = 0.0) -> float:
+    def _stopping_speed(self, x: float, closing: float, delay: float, margin: float) -> float:
         """Fastest forward speed v (m/s) that still stops stop_distance short of something
-        x m ahead coming closer at ``closing`` m/s, when braking can start only ``delay`` s
-        from now (the age of the estimate: a stop that happened since is not yet seen):
-        v delay + v^2 / 2a + closing (delay + v / a) <= gap, with x shrunk by range_margin."""
-        gap = max(x / (1.0 + self.cfg.range_margin) - self.cfg.stop_distance - closing * delay, 0.0)
+        estimated x m ahead (taken as x / (1 + margin)) coming closer at ``closing`` m/s,
+        when braking can start only ``delay`` s from now (the age of the estimate: a stop
+        that happened since is not yet seen): v delay + v^2 / 2a + closing (delay + v / a) <= gap."""
+        gap = max(x / (1.0 + margin) - self.cfg.stop_distance - closing * delay, 0.0)
         a = self.limits.max_acc_v
         b = a * delay + closing
         return math.sqrt(b * b + 2.0 * a * gap) - b
@@ -183,7 +187,7 @@ class FollowController:
             later = y + vy * cfg.lookahead
             if x > 0.0 and (abs(y) < cfg.clearance or abs(later) < cfg.clearance
                             or _sign(y) != _sign(later)):
-                cap = min(cap, self._stopping_speed(x, max(-vx, 0.0), age))
+                cap = min(cap, self._stopping_speed(x, max(-vx, 0.0), age, cfg.others_range_margin))
         return cap
 
     def _lost(self, now: float) -> Command:

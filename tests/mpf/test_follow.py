@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -138,12 +139,24 @@ def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_se
 ROBOT = SafetyConfig()
 
 
-def test_the_stopping_caps_take_people_range_margin_nearer_than_estimated():
-    trusting, wary = FollowConfig(range_margin=0.0), FollowConfig(range_margin=0.33)
+def test_the_stopping_caps_take_people_their_range_margin_nearer_than_estimated():
+    trusting = FollowConfig(range_margin=0.0, others_range_margin=0.0)
+    wary_of_others = dataclasses.replace(trusting, others_range_margin=0.33)
     ahead = np.array([[0.8 * 1.33, 0.0, 0.0, 0.0]])
-    assert _cruise(FollowController(wary), ahead).v == pytest.approx(
+    assert _cruise(FollowController(wary_of_others), ahead).v == pytest.approx(
         _cruise(FollowController(trusting), np.array([[0.8, 0.0, 0.0, 0.0]])).v, rel=1e-6)
-    assert _cruise(FollowController(wary), ahead).v < _cruise(FollowController(trusting), ahead).v
+    assert _cruise(FollowController(wary_of_others), ahead).v < _cruise(FollowController(trusting), ahead).v
+
+    def settle(cfg, x):  # the target alone, standing x m ahead
+        controller, cmd = FollowController(dataclasses.replace(cfg, feedforward=0.0, distance=0.3,
+                                                               distance_pid=PidGains(kp=20.0))), None
+        for k in range(1, 151):
+            cmd = controller.step(k * 0.02, TargetInBase(k * 0.02, np.array([x, 0.0]), np.zeros(2)))
+        return cmd.v
+    wary_of_her = dataclasses.replace(trusting, range_margin=1.1)
+    assert settle(wary_of_her, 0.9 * 2.1) == pytest.approx(settle(trusting, 0.9), rel=1e-6)
+    assert settle(wary_of_her, 1.3) == 0.0  # 1.3 / 2.1 m is inside stop_distance
+    assert settle(wary_of_others, 0.9) == settle(trusting, 0.9)  # the others' margin leaves her cap alone
 
 
 def test_the_robots_limits_bound_the_controllers_own_caps():
