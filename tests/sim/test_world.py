@@ -1,6 +1,7 @@
 """Whole-world checks: every built-in scene, the camera against the pinhole model,
 people as the camera sees them."""
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -26,7 +27,10 @@ def boxes_now(world: World, renderer: Renderer):
     return visible_boxes(labels, len(world.people))[0]
 
 
-@pytest.mark.parametrize("name", builtin_names())
+STRESS_SCENES = sorted(str(p) for p in (Path(__file__).parents[2] / "experiments" / "stress_scenes").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", builtin_names() + STRESS_SCENES)
 def test_builtin_scene_steps_two_seconds_of_random_commands_without_warnings(name):
     scenario, source = load_scenario(name)
     world = World(resolve_scenario(scenario, 0), source, 0)
