@@ -75,7 +75,9 @@ def sim_follow_loop(world: World, seed: int, pipeline: PipelineConfig | None, ro
     distance set to the scenario's) within the robot's limits, and its detector."""
     scenario = world.scenario
     if pipeline is None:
-        return FollowLoop(OracleFollower(world, FollowConfig(distance=scenario.follow.distance), robot.safety),
+        # true positions: no width over-read for the caps to allow for
+        oracle = FollowConfig(distance=scenario.follow.distance, others_range_margin=0.0)
+        return FollowLoop(OracleFollower(world, oracle, robot.safety),
                           robot.safety), no_detections
     pipeline = dataclasses.replace(pipeline, controller=dataclasses.replace(
         pipeline.controller, distance=scenario.follow.distance))

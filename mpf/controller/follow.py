@@ -52,8 +52,11 @@ class FollowConfig:
             "experiments/width_range_error.py; 1.1 covers a person seen side-on); 0: trust the "
             "estimate and follow as close as `distance` (docs/pipeline.md has what 0.33 and 1.1 did)",
         range=(0.0, 2.0)))
-    others_range_margin: float = field(default=0.0, metadata=dict(
-        doc="the same for the caps from the other people in the robot's lane",
+    others_range_margin: float = field(default=1.1, metadata=dict(
+        doc="the same for the caps from the other people in the robot's lane; 1.1: a person "
+            "seen side-on, whose box is as wide as her body is deep (about 0.26 m against the "
+            "width model's 0.55 m), can be 2.1x nearer than her width range says "
+            "(docs/pipeline.md has what it did)",
         range=(0.0, 2.0)))
     clearance: float = field(default=0.55, metadata=dict(
         doc="a person other than the target this close to the robot's centre line (the Dingo's "

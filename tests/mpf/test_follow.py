@@ -85,7 +85,7 @@ def _cruise(controller, others, t_end=3.0, dt=0.02):
 
 
 def test_another_person_ahead_caps_speed_like_the_target_does():
-    cfg = FollowConfig(range_margin=0.0)
+    cfg = FollowConfig(range_margin=0.0, others_range_margin=0.0)
     free = _cruise(FollowController(cfg), None)
     assert free.v == pytest.approx(ROBOT.max_v)
     standing = np.array([[0.8, 0.3, 0.0, 0.0]])            # in the lane, 0.8 m ahead
@@ -98,7 +98,7 @@ def test_another_person_ahead_caps_speed_like_the_target_does():
 
 
 def test_people_walking_into_the_lane_or_toward_the_robot_brake_earlier():
-    cfg = FollowConfig(range_margin=0.0)
+    cfg = FollowConfig(range_margin=0.0, others_range_margin=0.0)
     crossing = np.array([[0.9, 0.9, 0.0, -0.8]])           # beside now, in the lane within lookahead
     assert _cruise(FollowController(cfg), crossing).v == pytest.approx(
         math.sqrt(2 * ROBOT.max_acc_v * (0.9 - cfg.stop_distance)), rel=1e-6)
@@ -125,7 +125,7 @@ def test_a_target_walking_back_toward_the_robot_brakes_it_as_another_person_woul
 
 
 def test_an_older_estimate_brakes_earlier_by_the_distance_driven_before_it_is_seen():
-    cfg, age, dt = FollowConfig(range_margin=0.0), 0.2, 0.02
+    cfg, age, dt = FollowConfig(range_margin=0.0, others_range_margin=0.0), 0.2, 0.02
     controller, t, cmd = FollowController(cfg), 0.0, None
     standing = np.array([[0.8, 0.3, 0.0, 0.0]])
     while t < 3.0:
@@ -157,6 +157,11 @@ def test_the_stopping_caps_take_people_their_range_margin_nearer_than_estimated(
     assert settle(wary_of_her, 0.9 * 2.1) == pytest.approx(settle(trusting, 0.9), rel=1e-6)
     assert settle(wary_of_her, 1.3) == 0.0  # 1.3 / 2.1 m is inside stop_distance
     assert settle(wary_of_others, 0.9) == settle(trusting, 0.9)  # the others' margin leaves her cap alone
+    # by default only the other people are taken side-on near: 2.1x nearer than estimated
+    default = FollowConfig()
+    assert (default.range_margin, default.others_range_margin) == (0.0, 1.1)
+    assert _cruise(FollowController(default), np.array([[0.8 * 2.1, 0.0, 0.0, 0.0]])).v == pytest.approx(
+        _cruise(FollowController(trusting), np.array([[0.8, 0.0, 0.0, 0.0]])).v, rel=1e-6)
 
 
 def test_the_robots_limits_bound_the_controllers_own_caps():
