@@ -43,8 +43,7 @@ def table(results: dict[tuple[str, str, int], dict]) -> str:
              "|---|---|---|" + "---|" * len(COLUMNS)]
     for (scenario, variant, seed), m in results.items():
         cells = ["" if m.get(c) is None else str(m[c]) for c in COLUMNS]
-        name = Path(scenario).stem if scenario.endswith(".yaml") else scenario
-        lines.append(f"| {name} | {variant} | {seed} | " + " | ".join(cells) + " |")
+        lines.append(f"| {Path(scenario).stem} | {variant} | {seed} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

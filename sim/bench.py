@@ -82,8 +82,7 @@ def pinned_render_ms(scenario: str, cores: list[int]) -> tuple[float, float]:
                         "print(json.dumps(render_ms(World(resolve_scenario(s, 0), src, 0))))" % scenario)
     done = subprocess.run([sys.executable, "-c", code], env=_pinned_env(cores), check=True,
                           capture_output=True, text=True)
-    rgb, seg = json.loads(done.stdout.strip().splitlines()[-1])
-    return rgb, seg
+    return tuple(json.loads(done.stdout.strip().splitlines()[-1]))
 
 
 def loop_figures(metrics: dict, timing: dict, rgb_ms: float) -> dict:
