@@ -26,6 +26,10 @@ COLUMNS = ("target_correct_ratio", "wrong_person_seconds", "target_lost_seconds"
            "mean_follow_distance_error_m", "distance_error_m_median", "box_center_error_px_median")
 
 
+class RunFailed(RuntimeError):
+    """An episode of the table did not run (a scene file's error, a bad config)."""
+
+
 def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
     scenario, variant, seed, out, config = job
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -33,8 +37,11 @@ def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
     args = ["run", scenario, "--out", str(folder), "--seed", str(seed), "--quiet", "--overwrite"]
     if variant != "oracle":
         args += ["--pipeline", variant] + (["--config", config] if config else [])
-    mpf_main(args)
+    code = mpf_main(args)
+    if code:
+        raise RunFailed(f"mpf {' '.join(args)} exited {code} (its error is printed above)")
     return json.loads((folder / "metrics.json").read_text())
+
 
 
 def table(results: dict[tuple[str, str, int], dict]) -> str:
@@ -59,7 +66,11 @@ def main() -> None:
     args = parser.parse_args()
     jobs = [(s, v, seed, args.out, args.config) for s in args.scenarios for v in args.variants for seed in args.seeds]
     with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip([(s, v, seed) for s, v, seed, _, _ in jobs], pool.map(run_one, jobs)))
+        try:
+            results = dict(zip([(s, v, seed) for s, v, seed, _, _ in jobs], pool.map(run_one, jobs)))
+        except RunFailed as exc:
+            pool.shutdown(cancel_futures=True)
+            parser.exit(2, f"closed_loop_table: {exc}\n")
     text = table(results)
     print(text)
     if args.write:

@@ -37,6 +37,11 @@ class AssociationConfig:
         doc="the chi2 gate also admits pairs whose root cost is within this (a track "
             "that stood still has a tight gate a walking-off person can outrun); null = off",
         unit="m or px", range=(0.0, None)))
+    continuation_iou: float | None = field(default=None, metadata=dict(
+        doc="a track matched in the previous frame that no measurement passes the gate of "
+            "this frame takes a left-over detection whose box overlaps its last box by at "
+            "least this IoU (a box that widened or narrowed as she turned reads a range "
+            "outside the gate); null = off", range=(0.0, 1.0)))
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ import numpy as np
 
 from mpf.camera import CameraModel
 from mpf.tracker.association import AssociationConfig, Innovation, admits, assign
-from mpf.tracker.geometry import OverlapConfig, overlap_keep
+from mpf.tracker.geometry import OverlapConfig, iou_matrix, overlap_keep
 from mpf.tracker.lifecycle import LifecycleConfig, is_confirmed, is_dead
 from mpf.tracker.track import Track
 from mpf.types import Detection, Odometry, Pose2D
@@ -100,11 +100,12 @@ class Tracker:
         Stamps must increase strictly. Returns every live track (confirmed or not),
         ordered by id.
         """
-        if self._stamp is not None:
-            if not stamp > self._stamp:
-                raise ValueError(f"frame stamp {stamp} does not follow the previous {self._stamp}")
+        previous = self._stamp
+        if previous is not None:
+            if not stamp > previous:
+                raise ValueError(f"frame stamp {stamp} does not follow the previous {previous}")
             for rec in self._records:
-                rec.filter.predict(stamp - self._stamp)
+                rec.filter.predict(stamp - previous)
         self._stamp = stamp
         pose = odom.pose
 
@@ -117,6 +118,7 @@ class Tracker:
                 measured.append((int(index), meas))
 
         pairs = self._associate([m for _, m in measured])
+        pairs += self._continue_boxes(pairs, [detections[i].box for i, _ in measured], previous)
         for rec in self._records:
             rec.detection_index = None
         matched = set()
@@ -155,6 +157,24 @@ class Tracker:
                 if allowed[row, col]:
                     cost[row, col] = inn.cost()
         return assign(cost, allowed, self._association.method)
+
+    def _continue_boxes(self, pairs: list[tuple[int, int]], boxes: list, previous: float | None
+                        ) -> list[tuple[int, int]]:
+        """(track row, measurement column) pairs of the box continuation stage
+        (``AssociationConfig.continuation_iou``): tracks matched in the previous frame and
+        not in ``pairs``, against the measurements left over, by IoU of the boxes."""
+        threshold = self._association.continuation_iou
+        if threshold is None or previous is None:
+            return []
+        rows = [r for r, rec in enumerate(self._records)
+                if rec.last_update == previous and r not in {row for row, _ in pairs}]
+        cols = [c for c in range(len(boxes)) if c not in {col for _, col in pairs}]
+        if not rows or not cols:
+            return []
+        iou = iou_matrix(np.array([self._records[r].box for r in rows]),
+                         np.array([boxes[c] for c in cols], dtype=float))
+        chosen = assign(1.0 - iou, iou >= threshold, "gnn")
+        return [(rows[r], cols[c]) for r, c in chosen]
 
     @staticmethod
     def _snapshot(rec: _Record, stamp: float) -> Track:

@@ -195,6 +195,42 @@ def test_gate_rejects_a_far_detection():
     assert [t.id for t in tracks] == [1] and tracks[0].detection_index == 0
 
 
+def widened(det, factor):
+    """The detection with its box ``factor`` times as wide about the same centre (a person
+    turning to show her shoulders)."""
+    u0, v0, u1, v1 = det.box
+    half = 0.5 * factor * (u1 - u0)
+    return dataclasses.replace(det, box=np.array([0.5 * (u0 + u1) - half, v0, 0.5 * (u0 + u1) + half, v1]))
+
+
+@pytest.mark.parametrize("continuation_iou", [0.5, None])
+def test_box_continuation_keeps_a_widened_box_on_its_track(continuation_iou):
+    """A box 1.6x as wide reads her 1.1 m nearer, outside the gate; with box continuation
+    (IoU 1 / 1.6 with her last box) her track takes it, without it a second track starts."""
+    cfg = WidthTrackerConfig(association=AssociationConfig(gate_floor=0.5, continuation_iou=continuation_iou))
+    tracker = WidthTracker(cfg)
+    pose = Pose2D(0.0, 0.0, 0.0)
+    for i in range(10):
+        tracker.update([person((3.0, 0.0), pose)], CAM, odom(stamp=i / 30), i / 30)
+    tracks = tracker.update([widened(person((3.0, 0.0), pose), 1.6)], CAM, odom(stamp=10 / 30), 10 / 30)
+    if continuation_iou is None:
+        assert [(t.id, t.detection_index) for t in tracks] == [(1, None), (2, 0)]
+        np.testing.assert_allclose(tracks[1].position, [3.0 / 1.6, 0.0], atol=0.1)
+    else:
+        assert [(t.id, t.detection_index) for t in tracks] == [(1, 0)]
+
+
+def test_box_continuation_needs_a_track_matched_in_the_previous_frame():
+    """A track that already coasted a frame keeps a stale box: it does not take the widened box."""
+    tracker = WidthTracker()
+    pose = Pose2D(0.0, 0.0, 0.0)
+    for i in range(10):
+        tracker.update([person((3.0, 0.0), pose)], CAM, odom(stamp=i / 30), i / 30)
+    tracker.update([], CAM, odom(stamp=10 / 30), 10 / 30)
+    tracks = tracker.update([widened(person((3.0, 0.0), pose), 1.6)], CAM, odom(stamp=11 / 30), 11 / 30)
+    assert [(t.id, t.detection_index) for t in tracks] == [(1, None), (2, 0)]
+
+
 def test_confirmation_after_more_than_two_corrections():
     tracker = WidthTracker()
     pose = Pose2D(0.0, 0.0, 0.0)
