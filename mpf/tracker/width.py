@@ -34,10 +34,9 @@ class WidthTrackerConfig:
     overlap: OverlapConfig = field(
         default_factory=OverlapConfig, metadata=dict(doc="overlapped-box filter (eq. 4)"))
     association: AssociationConfig = field(
-        default_factory=lambda: AssociationConfig(gate_floor=0.5, continuation_iou=0.5), metadata=dict(
+        default_factory=lambda: AssociationConfig(gate_floor=0.5), metadata=dict(
             doc="gating and assignment (a 0.5 m gate floor: a person who stood still and walks "
-                "off stays on her track; box continuation at IoU 0.5: a person whose box "
-                "widens as she turns stays on her track)"))
+                "off stays on her track)"))
     lifecycle: LifecycleConfig = field(
         default_factory=LifecycleConfig, metadata=dict(doc="confirmation and deletion"))
     init_velocity_var: float = field(default=1.0, metadata=dict(

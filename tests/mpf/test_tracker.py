@@ -222,7 +222,7 @@ def test_box_continuation_keeps_a_widened_box_on_its_track(continuation_iou):
 
 def test_box_continuation_needs_a_track_matched_in_the_previous_frame():
     """A track that already coasted a frame keeps a stale box: it does not take the widened box."""
-    tracker = WidthTracker()
+    tracker = WidthTracker(WidthTrackerConfig(association=AssociationConfig(gate_floor=0.5, continuation_iou=0.5)))
     pose = Pose2D(0.0, 0.0, 0.0)
     for i in range(10):
         tracker.update([person((3.0, 0.0), pose)], CAM, odom(stamp=i / 30), i / 30)
