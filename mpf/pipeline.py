@@ -29,6 +29,7 @@ from mpf.reid.variants import ReidConfig, build_reid
 from mpf.tracker import HeightTracker, HeightTrackerConfig, Track, WidthTracker, WidthTrackerConfig
 from mpf.safety import SafetyConfig
 from mpf.tracker.geometry import odom_to_base
+from mpf.tracker.unclaimed import unclaimed_points
 from mpf.types import Command, Detection, Frame, Odometry, TargetEstimate
 
 STAGES = ("detect", "features", "track", "reid", "control")
@@ -52,6 +53,10 @@ class PipelineConfig:
         doc="a person other than the target whose track ended (she left the view, e.g. beside "
             "the robot at close range) still caps the speed, where she was last seen, for this long",
         unit="s", range=(0.0, 30.0)))
+    unclaimed_caps: bool = field(default=False, metadata=dict(
+        doc="every detection no confirmed track took (a person just come into view, one whose "
+            "box is cut by the image's side) caps the speed too, where she may stand "
+            "(mpf.tracker.unclaimed); off: only tracks do (docs/pipeline.md has what it did)"))
     detector: DetectorConfig = field(default_factory=DetectorConfig, metadata=dict(
         doc="image detector on the real robot and in replays (the simulator uses its oracle)"))
 
@@ -123,6 +128,11 @@ class Pipeline:
         lap("features")
         reid = self._reid_step(frame, tracks, matched, appearance)
         self._remember_others(tracks, reid.target_id, frame.stamp)
+        if self.cfg.unclaimed_caps:
+            target = self._steering.target
+            self._steering.sighted = unclaimed_points(detections, tracks, frame.camera, frame.odom.pose,
+                                                      self.cfg.width_tracker.observation,
+                                                      None if target is None else target.box)
         lap("reid")
         command = self.command(now, odom, hold)
         lap("control")

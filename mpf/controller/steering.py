@@ -19,12 +19,15 @@ MAX_PREDICTION = 0.5
 
 class Steering:
     """Estimates and the controller that follows them; ``others`` maps an id to
-    (stamp s, odom position (x, y) m, odom velocity (vx, vy) m/s)."""
+    (stamp s, odom position (x, y) m, odom velocity (vx, vy) m/s); ``sighted`` holds odom
+    points (x, y) (m) where people of the latest frame whom no track explains may stand
+    (``mpf.tracker.unclaimed``), taken as standing there."""
 
     def __init__(self, controller: FollowController):
         self.controller = controller
         self.target: TargetEstimate | None = None
         self.others: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
+        self.sighted: list[tuple[float, float]] = []
 
     def command(self, now: float, odom: Odometry, hold: bool = False) -> Command:
         """The controller's command at ``now`` (s); with ``hold`` zero (and the controller
@@ -39,6 +42,9 @@ class Steering:
             age = min(max(now - stamp, 0.0), MAX_PREDICTION)
             dx, dy = px + vx * age - pose.x, py + vy * age - pose.y
             others.append((c * dx + s * dy, c * dy - s * dx, c * vx + s * vy, c * vy - s * vx))
+        for px, py in self.sighted:
+            dx, dy = px - pose.x, py - pose.y
+            others.append((c * dx + s * dy, c * dy - s * dx, 0.0, 0.0))
         return self.controller.step(now, target_in_base(self.target, now, odom), others)
 
 

@@ -104,6 +104,27 @@ def test_bad_frames_are_skipped_counted_and_stale_perception_stops_the_robot():
     assert late and all(c.v == 0.0 and c.w == 0.0 for c in late)
 
 
+@pytest.mark.parametrize("caps", [True, False])
+def test_unclaimed_caps_stop_for_a_person_cut_by_the_image_side(caps):
+    """A target followed 2.5 m ahead; a man steps in 0.9 m ahead from the right, his box cut
+    by the image's side (such a box starts no track). With ``unclaimed_caps`` the robot stops
+    for him within 1 s; without them it drives on."""
+    pipe = build_pipeline(fast_config(unclaimed_caps=caps), np.random.default_rng(0), SafetyConfig())
+    target, t = box_at(2.5), 0.0
+    for _ in range(45):
+        out = pipe.step(frame(t), [Detection(target.copy(), 0.9)], t + 0.066, frame(t).odom)
+        t += 1 / 15
+    assert out.command.v > 0.1
+    cut = box_at(0.9, -0.45)
+    cut = np.clip(cut, 0.0, [640.0, 360.0, 640.0, 360.0])
+    assert cut[2] == 640.0
+    for _ in range(15):
+        out = pipe.step(frame(t), [Detection(target.copy(), 0.9), Detection(cut.copy(), 0.9)],
+                        t + 0.066, frame(t).odom)
+        t += 1 / 15
+    assert (out.command.v == 0.0) == caps
+
+
 LIMITS = FollowConfig(max_v=0.8, max_w=1.0, max_acc_v=1.0, max_acc_w=2.0, reverse=True)
 
 
