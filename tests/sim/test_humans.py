@@ -14,7 +14,7 @@ from sim.humans import (Appearance, MotionModel, Person, PersonConfig, add_perso
                         derive_lookalike, rgb)
 from sim.humans.body import ANKLE_Z, SHOULDER_Z, BodyDims
 from sim.humans.figure import parts
-from sim.humans.motion import YAW_RATE
+from sim.humans.motion import ACCEL, YAW_RATE
 
 DT = 0.02
 
@@ -110,6 +110,17 @@ def test_reaches_every_waypoint_turns_smoothly_and_loops():
     turning = [s for s in states if s.speed > 0.1
                and abs(math.remainder(math.atan2(s.vy, s.vx) - s.yaw, 2 * math.pi)) > 0.1]
     assert len(turning) > 4 * 10  # at least 0.2 s per corner
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (docs/world.md): at a waypoint passed through, "
+                   "the direction of travel snaps to the next one while the speed carries over")
+def test_a_sharp_corner_never_changes_her_velocity_faster_than_she_accelerates():
+    """A U-turn at a waypoint passed through: a walker slows, turns and sets off again, so
+    her world velocity changes by at most ACCEL per second (with 10 % for the sub-steps)."""
+    states = run(person(path=[dict(to=[4.0, 0.0], speed=0.8), dict(to=[0.0, 0.3], speed=0.8)]), 12.0)
+    velocity = np.array([[s.vx, s.vy] for s in states])
+    jumps = np.linalg.norm(np.diff(velocity, axis=0), axis=1) / DT
+    assert jumps.max() <= 1.1 * ACCEL
 
 
 def test_wait_then_turn_in_place():
