@@ -43,7 +43,6 @@ def run_one(job: tuple[str, str, int, str, str | None]) -> dict:
     return json.loads((folder / "metrics.json").read_text())
 
 
-
 def table(results: dict[tuple[str, str, int], dict]) -> str:
     """One row per (scenario, variant, seed) in the order of ``results``."""
     lines = ["| scenario | variant | seed | " + " | ".join(COLUMNS) + " |",

@@ -118,7 +118,7 @@ class Tracker:
                 measured.append((int(index), meas))
 
         pairs = self._associate([m for _, m in measured])
-        pairs += self._continue_boxes(pairs, [detections[i].box for i, _ in measured], previous)
+        pairs += self._continue_boxes(pairs, detections, [i for i, _ in measured], previous)
         for rec in self._records:
             rec.detection_index = None
         matched = set()
@@ -158,21 +158,22 @@ class Tracker:
                     cost[row, col] = inn.cost()
         return assign(cost, allowed, self._association.method)
 
-    def _continue_boxes(self, pairs: list[tuple[int, int]], boxes: list, previous: float | None
-                        ) -> list[tuple[int, int]]:
+    def _continue_boxes(self, pairs: list[tuple[int, int]], detections: Sequence[Detection],
+                        measured: list[int], previous: float | None) -> list[tuple[int, int]]:
         """(track row, measurement column) pairs of the box continuation stage
         (``AssociationConfig.continuation_iou``): tracks matched in the previous frame and
-        not in ``pairs``, against the measurements left over, by IoU of the boxes."""
+        not in ``pairs``, against the measurements left over (``measured``: the detection
+        index of each column), by IoU of the boxes."""
         threshold = self._association.continuation_iou
         if threshold is None or previous is None:
             return []
-        rows = [r for r, rec in enumerate(self._records)
-                if rec.last_update == previous and r not in {row for row, _ in pairs}]
-        cols = [c for c in range(len(boxes)) if c not in {col for _, col in pairs}]
+        taken_rows, taken_cols = {row for row, _ in pairs}, {col for _, col in pairs}
+        rows = [r for r, rec in enumerate(self._records) if rec.last_update == previous and r not in taken_rows]
+        cols = [c for c in range(len(measured)) if c not in taken_cols]
         if not rows or not cols:
             return []
         iou = iou_matrix(np.array([self._records[r].box for r in rows]),
-                         np.array([boxes[c] for c in cols], dtype=float))
+                         np.array([detections[measured[c]].box for c in cols], dtype=float))
         chosen = assign(1.0 - iou, iou >= threshold, "gnn")
         return [(rows[r], cols[c]) for r, c in chosen]
 

@@ -17,6 +17,7 @@ import numpy as np
 
 from mpf.camera import CameraModel
 from mpf.tracker.geometry import iou_matrix
+from mpf.tracker.height import ground_point
 from mpf.tracker.track import Track
 from mpf.tracker.width_model import EdgeMeasurement, WidthObservationConfig, measure_detection_box
 from mpf.types import Detection, Pose2D
@@ -27,18 +28,18 @@ TARGET_IOU = 0.5
 """A box overlapping the target's by at least this IoU may be hers."""
 FEET_MARGIN = 2.0
 """A box whose bottom lies this close (px) to the image's bottom is taken to have its feet cut off."""
+BASE = Pose2D(0.0, 0.0, 0.0)
+"""The odom pose that makes ``ground_point`` answer in base_link."""
 
 
 def floor_range(camera: CameraModel, u: float, v: float) -> float | None:
     """Ground-plane distance (m) from the camera to the floor point seen at pixel (u, v),
     or None when that pixel looks at or above the horizon."""
-    k = camera.intrinsics
-    ends = camera.optical_to_base(np.array([[0.0, 0.0, 0.0], [(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0]]))
-    origin, direction = ends[0], ends[1] - ends[0]
-    if direction[2] >= 0.0:
+    floor = ground_point(np.array([u, v]), camera, BASE)
+    if floor is None:
         return None
-    floor = origin - origin[2] / direction[2] * direction
-    return float(math.hypot(floor[0] - origin[0], floor[1] - origin[1]))
+    x, y = camera.mount.translation()[:2]
+    return float(math.hypot(floor[0] - x, floor[1] - y))
 
 
 def unclaimed_points(detections: Sequence[Detection], tracks: Sequence[Track], camera: CameraModel,
