@@ -18,6 +18,8 @@ from sim.camera import CameraConfig
 from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
+from sim.humans.config import WalkTo
+from sim.humans.motion import corner_arc
 from sim.robot import RobotConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -160,6 +162,8 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
         if hit:
             raise ConfigError(source, f"people[{i}].start",
                               f"({here[0]:.2f}, {here[1]:.2f}) {_inside(hit, PERSON_CLEARANCE)}")
+        fastest = person.speed_scale * max([1.0] + [e.speed_scale for e in person.events
+                                                    if hasattr(e, "speed_scale")])
         for j, step in enumerate(person.path):
             if not hasattr(step, "to"):
                 continue
@@ -168,12 +172,24 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
             hit = layout.contains_obstacle(there, PERSON_CLEARANCE)
             if hit:
                 raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] {_inside(hit, PERSON_CLEARANCE)}")
-            hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
-            if hit:
-                through = "leaves the arena's floor" if hit == OUTSIDE else f"goes through {hit}"
-                raise ConfigError(source, where, f"the walk from ({here[0]:.2f}, {here[1]:.2f}) to "
-                                  f"[{there[0]:.2f}, {there[1]:.2f}] {through}")
+            _check_walk(layout, here, there, source, where, "the walk")
+            following = person.path[(j + 1) % len(person.path)] if j + 1 < len(person.path) or person.loop \
+                else None
+            if isinstance(following, WalkTo):  # a corner she rounds, cutting inside it
+                arc = corner_arc(here, there, np.array(following.to), step.speed * fastest)
+                for a, b in zip(arc[:-1], arc[1:]):
+                    _check_walk(layout, a, b, source, where, "the rounded corner")
             here = there
+
+
+def _check_walk(layout: ArenaLayout, here: np.ndarray, there: np.ndarray, source: str, where: str,
+                what: str) -> None:
+    """A person's straight walk from ``here`` to ``there`` (m) must keep PERSON_CLEARANCE."""
+    hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
+    if hit:
+        through = "leaves the arena's floor" if hit == OUTSIDE else f"goes through {hit}"
+        raise ConfigError(source, where, f"{what} from ({here[0]:.2f}, {here[1]:.2f}) to "
+                          f"[{there[0]:.2f}, {there[1]:.2f}] {through}")
 
 
 def scenario_fields() -> list[tuple[str, str, str, str]]:

@@ -115,7 +115,7 @@ SPEED_RANGE = (0.05, 3.0)
 
 @dataclass(frozen=True)
 class WalkTo:
-    """Walk to a waypoint at a cruising speed (passing through it if the next step walks too)."""
+    """Walk to a waypoint at a cruising speed (rounding it as a corner if the next step walks too)."""
 
     to: tuple[float, float] = field(metadata=dict(doc="waypoint [x, y] in the world", unit="m"))
     speed: float = field(default=1.2, metadata=dict(doc="cruising speed", unit="m/s",

@@ -1,12 +1,17 @@
 """Scripted planar motion of a person, independent of MuJoCo.
 
-The person moves toward its current goal (a waypoint or the robot) at a speed that
-ramps at ``ACCEL`` toward the step's cruise speed times the speed factor, scaled down
-by cos(heading error) so it starts walking while still turning (and stands while the
-goal is more than 90 deg off); it brakes to stop exactly on a waypoint that is followed
-by a wait, a turn or the end of the path, and passes through waypoints followed by
-more walking. The heading turns toward the direction of travel (or the commanded
-heading) at most at ``YAW_RATE``. Integration runs in sub-steps of at most ``MAX_DT``.
+The person steers her world velocity toward a desired one, changing it by at most
+``ACCEL`` per second (so speed, direction and stops are all bounded like a walker's).
+The desired velocity points at her current goal (a waypoint or the robot) at the
+step's cruise speed times the speed factor, scaled down by cos(heading error) so she
+starts walking while still turning (and stands while the goal is more than 90 deg
+off). She brakes to stop exactly on a waypoint that is followed by a wait, a turn or
+the end of the path. A waypoint followed by more walking is a corner she rounds: she
+slows to the speed whose turning radius (speed^2 / ACCEL) keeps her path within
+``CORNER_CUT`` of the waypoint, and heads for the next goal once she is that radius
+times tan(turn / 2) from it (a U-turn: she stops on it, turns and sets off). The
+heading turns toward the goal (or the commanded heading) at most at ``YAW_RATE``.
+Integration runs in sub-steps of at most ``MAX_DT``.
 """
 from __future__ import annotations
 
@@ -23,6 +28,8 @@ ACCEL = 1.5       # m/s^2, both speeding up and braking
 MAX_DT = 0.02     # s
 ARRIVED = 1e-3    # m
 ALIGNED = 1e-3    # rad
+CORNER_CUT = 0.15  # m, the farthest her rounded path passes from a corner waypoint
+BRAKE = 0.9       # share of ACCEL she plans her stops with
 
 
 @dataclass(frozen=True)
@@ -106,11 +113,13 @@ class MotionModel(PlanarMotion):
         self._param = [tuple(map(float, s.to)) if k == _WALK_TO else float(s.approach_robot) if k == _APPROACH
                        else float(s.turn) if k == _TURN else float(s.wait) for s, k in zip(path, self._kind)]
         self._cruise = [float(s.speed) if k <= _APPROACH else 0.0 for s, k in zip(path, self._kind)]
-        # brake to stop at the goal: approaching the robot, or no walk follows
-        self._brake = []
+        # the walk a waypoint is a corner into, or None: she stops on her goal (approaching
+        # the robot, or no walk follows)
+        self._corner_into: list[int | None] = []
         for i, k in enumerate(self._kind):
             following = i + 1 if i + 1 < self._n else (0 if self._loop else None)
-            self._brake.append(k == _APPROACH or following is None or self._kind[following] > _APPROACH)
+            stops = k == _APPROACH or following is None or self._kind[following] > _APPROACH
+            self._corner_into.append(None if stops else following)
         self._scale = float(cfg.speed_scale)
         self._speed_events = sorted(
             ((float(e.at), float(e.speed_scale)) for e in cfg.events
@@ -120,7 +129,6 @@ class MotionModel(PlanarMotion):
         self._factor = self._scale
         self._x, self._y = float(cfg.start.x), float(cfg.start.y)
         self._yaw = _wrap(float(cfg.start.yaw))
-        self._speed = 0.0
         self._vx = self._vy = 0.0
         self._t = 0.0
         self._index = 0 if path else None
@@ -146,7 +154,7 @@ class MotionModel(PlanarMotion):
         now = self._t
         if t < now - 1e-9:
             raise ValueError(f"time went backwards: {t} < {now}")
-        if self._index is None and not (self._speed or self._vx or self._vy):  # at rest for good
+        if self._index is None and not (self._vx or self._vy):  # at rest for good
             if t > now:
                 self._t = t
             return
@@ -154,7 +162,7 @@ class MotionModel(PlanarMotion):
         if n > 0:
             for _ in range(n):
                 h = min(MAX_DT, t - now)
-                if self._index is not None or self._speed or self._vx or self._vy:  # else: at rest for good
+                if self._index is not None or self._vx or self._vy:  # else: at rest for good
                     self._substep(h, rx, ry, now)
                 now += h
             self._t = now
@@ -177,9 +185,7 @@ class MotionModel(PlanarMotion):
         if kind <= _APPROACH:
             self._walk(index, kind, h, rx, ry, now)
             return
-        speed = self._speed - ACCEL * h  # standing: no goal to move to
-        self._speed = speed if speed > 0.0 else 0.0
-        self._vx = self._vy = 0.0
+        self._vx = self._vy = 0.0  # standing (she arrived braked to at most ACCEL * h)
         if index is None:
             return
         if kind == _TURN:
@@ -190,12 +196,25 @@ class MotionModel(PlanarMotion):
     def _step_done(self, index: int, rx: float, ry: float) -> bool:
         kind, param = self._kind[index], self._param[index]
         if kind == _WALK_TO:
-            return math.hypot(param[0] - self._x, param[1] - self._y) <= ARRIVED
+            remaining = math.hypot(param[0] - self._x, param[1] - self._y)
+            if self._corner_into[index] is None:
+                return self._stopped(remaining)
+            if remaining <= ARRIVED:
+                return True
+            tan_half, radius = self._corner(index, rx, ry)
+            speed = math.hypot(self._vx, self._vy)
+            turn_at = min(speed * speed / ACCEL, radius) * tan_half if tan_half else 0.0
+            return remaining <= turn_at + speed * MAX_DT  # or she would pass it this sub-step
         if kind == _APPROACH:
-            return math.hypot(rx - self._x, ry - self._y) <= param + ARRIVED
+            return self._stopped(math.hypot(rx - self._x, ry - self._y) - param)
         if kind == _TURN:
             return abs(_wrap(param - self._yaw)) <= ALIGNED
         return self._waited >= param - 1e-9
+
+    def _stopped(self, remaining: float) -> bool:
+        """Whether she has stopped on a goal ``remaining`` m ahead: within ARRIVED of it and
+        braked to at most one sub-step's change of speed."""
+        return remaining <= ARRIVED and math.hypot(self._vx, self._vy) <= ACCEL * MAX_DT + 1e-9
 
     def _walk(self, index: int, kind: int, h: float, rx: float, ry: float, now: float) -> None:
         if self._next_event_at <= now:
@@ -221,24 +240,58 @@ class MotionModel(PlanarMotion):
         heading = math.atan2(uy, ux)
         self._yaw = yaw = self._turned(heading, YAW_RATE * h)
         alignment = math.cos((heading - yaw + PI) % TWO_PI - PI)  # cos(_wrap(heading - yaw))
-        target = self._cruise[index] * self._factor * (alignment if alignment > 0.0 else 0.0)
-        if self._brake[index]:
-            stop = math.sqrt(2.0 * ACCEL * remaining)
-            if stop < target:
-                target = stop
-        speed = self._speed
-        slowest, fastest = speed - ACCEL * h, speed + ACCEL * h
-        speed = slowest if slowest > target else target
-        if fastest < speed:
-            speed = fastest
-        self._speed = speed
-        travel = speed * h
-        if remaining < travel:
-            travel = remaining
-        self._x = x + travel * ux
-        self._y = y + travel * uy
-        rate = travel / h
-        self._vx, self._vy = rate * ux, rate * uy
+        cruise = self._cruise[index] * self._factor
+        target = cruise * (alignment if alignment > 0.0 else 0.0)
+        moving = math.hypot(self._vx, self._vy)
+        if target < moving:  # walking, she turns on her way; only from a stand does she turn first
+            target = moving if moving < cruise else cruise
+        step = ACCEL * h  # the most her velocity changes in this sub-step (m/s)
+        following = self._corner_into[index] if kind == _WALK_TO else None
+        if following is None:  # brake to stop on the goal: the speed she can shed in whole sub-steps
+            brake = BRAKE * step  # a little under her most, so the last sub-step can land on it
+            limit = math.sqrt(0.25 * brake * brake + 2.0 * BRAKE * ACCEL * remaining) - 0.5 * brake
+        else:
+            tan_half, radius = self._corner(index, rx, ry)
+            limit = math.inf if not tan_half else math.sqrt(
+                0.25 * step * step + ACCEL * radius
+                + 2.0 * ACCEL * max(remaining - radius * tan_half, 0.0)) - 0.5 * step
+        if limit < target:
+            target = limit
+        vx, vy = self._steered(target * ux, target * uy, moving, step)
+        if following is None and math.hypot(vx, vy) * h >= remaining:  # lands on her goal
+            vx, vy = remaining / h * ux, remaining / h * uy
+        self._x = x + vx * h
+        self._y = y + vy * h
+        self._vx, self._vy = vx, vy
+
+    def _steered(self, wx: float, wy: float, moving: float, step: float) -> tuple[float, float]:
+        """Her velocity (m/s) changed toward the wanted (wx, wy) by at most ``step`` (m/s),
+        from her current one of speed ``moving``: turning first (on a circle of radius
+        moving^2 / ACCEL when the change is the most), then speeding up or braking with
+        what the step leaves; straight toward it from under one step's speed."""
+        vx, vy = self._vx, self._vy
+        if moving <= step:
+            dvx, dvy = wx - vx, wy - vy
+            change = math.hypot(dvx, dvy)
+            if change > step:
+                dvx, dvy = dvx * step / change, dvy * step / change
+            return vx + dvx, vy + dvy
+        wanted = math.hypot(wx, wy)
+        gap = math.atan2(vx * wy - vy * wx, vx * wx + vy * wy) if wanted > 0.0 else 0.0
+        turn = min(abs(gap), step / moving)
+        spare = math.sqrt(max(step * step - (moving * turn) ** 2, 0.0))
+        speed = min(max(wanted, moving - spare), moving + spare)
+        turn = turn if gap >= 0.0 else -turn
+        c, s = math.cos(turn), math.sin(turn)
+        return (vx * c - vy * s) * speed / moving, (vx * s + vy * c) * speed / moving
+
+    def _corner(self, index: int, rx: float, ry: float) -> tuple[float, float]:
+        """``corner_turn`` at step ``index``'s waypoint, from her position into the walk after
+        it (toward the robot at (rx, ry) when that walk approaches it)."""
+        wx, wy = self._param[index]
+        following = self._corner_into[index]
+        nx, ny = self._param[following] if self._kind[following] == _WALK_TO else (rx, ry)
+        return corner_turn(wx - self._x, wy - self._y, nx - wx, ny - wy)
 
     def _turned(self, heading: float, step: float) -> float:
         """The yaw turned toward ``heading`` by at most ``step`` (rad)."""
@@ -249,6 +302,49 @@ class MotionModel(PlanarMotion):
         if step < turn:
             turn = step
         return (yaw + turn + PI) % TWO_PI - PI
+
+
+def corner_turn(ax: float, ay: float, bx: float, by: float) -> tuple[float, float]:
+    """(tan(turn / 2), largest turning radius (m)) of a corner walked in along (ax, ay) and
+    out along (bx, by) (m; the out leg's length counts): the radius keeps the rounded path
+    within CORNER_CUT of the corner and starts the turn at most halfway along the out leg;
+    (0, inf) straight on, (0, 0) a U-turn (she stops on the corner)."""
+    into, on = math.hypot(ax, ay), math.hypot(bx, by)
+    if into <= ARRIVED or on <= ARRIVED:
+        return 0.0, math.inf
+    cos_turn = (ax * bx + ay * by) / (into * on)
+    if cos_turn >= 1.0 - 1e-12:
+        return 0.0, math.inf
+    if cos_turn <= -1.0 + 1e-12:
+        return 0.0, 0.0
+    tan_half = math.sqrt((1.0 - cos_turn) / (1.0 + cos_turn))
+    cos_half = math.sqrt(0.5 * (1.0 + cos_turn))
+    radius = CORNER_CUT * cos_half / (1.0 - cos_half)
+    return tan_half, min(radius, 0.5 * on / tan_half)
+
+
+def corner_arc(before: np.ndarray, corner: np.ndarray, after: np.ndarray, speed: float,
+               points: int = 8) -> np.ndarray:
+    """(points, 2) points (m) of her rounded path at the ``corner`` waypoint between the legs
+    from ``before`` and on to ``after``, walked at up to ``speed`` (m/s): the circle of
+    radius min(speed^2 / ACCEL, corner_turn's radius) tangent to both legs, from where it
+    leaves the first to where it rejoins the second (the corner itself when she goes
+    straight on or stops on it)."""
+    into, out = corner - before, after - corner
+    tan_half, radius = corner_turn(*into, *out)
+    radius = min(radius, speed * speed / ACCEL)
+    if not tan_half or not radius:
+        return corner[None, :]
+    u_in, u_out = into / np.hypot(*into), out / np.hypot(*out)
+    reach = min(radius * tan_half, float(np.hypot(*into)))
+    radius = reach / tan_half
+    side = 1.0 if u_in[0] * u_out[1] - u_in[1] * u_out[0] > 0.0 else -1.0  # +1: a left turn
+    leaves = corner - reach * u_in
+    centre = leaves + radius * side * np.array([-u_in[1], u_in[0]])
+    start = math.atan2(leaves[1] - centre[1], leaves[0] - centre[0])
+    sweep = side * math.acos(max(min(float(u_in @ u_out), 1.0), -1.0))
+    angles = start + sweep * np.linspace(0.0, 1.0, points)
+    return centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
 
 
 def path_points(cfg: PersonConfig) -> np.ndarray:

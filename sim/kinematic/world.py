@@ -67,7 +67,7 @@ def _arena_layout(scenario: Scenario, source: str) -> ArenaLayout:
     arena = dataclasses.replace(scenario.arena, lighting=LightingConfig())
     layout = _layout(arena)
     start = scenario.robot.start
-    key = (arena, start.x, start.y, tuple((p.start, p.path) for p in scenario.people))
+    key = (arena, start.x, start.y, tuple((p.start, p.path, p.loop) for p in scenario.people))
     if key not in _CHECKED:
         check_geometry(scenario, layout, source)
         if len(_CHECKED) >= CHECKED_LIMIT:  # random start poses: keep the memory bounded

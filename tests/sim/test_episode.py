@@ -112,6 +112,11 @@ def _mutations():
          "people[0].path[1].to: [3.00, 2.00] is off the arena's floor (beyond its walls or within 0.25 m of them)"),
         ("walk through a pillar", edit(lambda d: d["people"][0]["path"].insert(1, {"to": [6.0, -0.8]})),
          "goes through arena/pillar_0"),
+        ("corner cut round a door jamb", edit(lambda d: d["people"][1].update(
+            start=dict(x=8.0, y=0.99, yaw=3.1416),
+            path=[{"to": [6.34, 0.99], "speed": 1.2}, {"to": [6.34, 3.0], "speed": 1.2}])),
+         "people[1].path[0].to: the rounded corner from (6.62, 1.00) to [6.55, 1.03] goes through "
+         "arena/corridor_left_1"),
         ("duplicate name", edit(lambda d: d["people"][2].update(name="alice")), "people[2].name: 'alice' is used twice"),
         ("unknown colour", edit(lambda d: d["people"][0]["appearance"].update(top="plaid")), "unknown colour 'plaid'"),
         ("bad resolution", edit(lambda d: d["camera"].update(resolution=[640, 480])), "resolution 640x480 is not allowed"),

@@ -14,7 +14,7 @@ from sim.humans import (Appearance, MotionModel, Person, PersonConfig, add_perso
                         derive_lookalike, rgb)
 from sim.humans.body import ANKLE_Z, SHOULDER_Z, BodyDims
 from sim.humans.figure import parts
-from sim.humans.motion import ACCEL, YAW_RATE
+from sim.humans.motion import ACCEL, CORNER_CUT, YAW_RATE
 
 DT = 0.02
 
@@ -97,30 +97,35 @@ def test_walks_a_straight_leg_at_the_given_speed(speed, scale):
     assert xs[-1] == pytest.approx(12.0, abs=1e-3) and states[-1].speed == 0.0
 
 
-def test_reaches_every_waypoint_turns_smoothly_and_loops():
+def test_rounds_every_corner_within_the_cut_turns_smoothly_and_loops():
     square = [[3, 0], [3, 3], [0, 3], [0, 0]]
     states = run(person(path=[dict(to=p, speed=1.2) for p in square], loop=True), 30.0)
     xy = np.array([[s.x, s.y] for s in states])
-    for p in square:
-        assert np.min(np.linalg.norm(xy - p, axis=1)) < 0.01
+    nearest = [np.min(np.linalg.norm(xy - p, axis=1)) for p in square]
+    assert nearest[-1] < 0.01  # the start: she sets off from it before looping back
+    assert all(0.1 < d < 1.05 * CORNER_CUT for d in nearest[:-1])  # rounded, not cut short
     yaw = np.unwrap([s.yaw for s in states])
     assert np.max(np.abs(np.diff(yaw))) <= YAW_RATE * DT + 1e-9
     assert yaw[-1] - yaw[0] > 2 * math.pi  # went round more than once
-    # walks on while still turning at the corners
-    turning = [s for s in states if s.speed > 0.1
-               and abs(math.remainder(math.atan2(s.vy, s.vx) - s.yaw, 2 * math.pi)) > 0.1]
-    assert len(turning) > 4 * 10  # at least 0.2 s per corner
+    # walks on while she turns at the corners, slowed to the rounding speed, not stopped
+    speed = np.array([s.speed for s in states[1:]])
+    turning = speed[np.abs(np.diff(yaw)) > 0.5 * YAW_RATE * DT]
+    assert len(turning) > 4 * 10 and turning.min() > 0.5  # at least 0.2 s per corner
+    assert np.percentile(speed, 50) == pytest.approx(1.2)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (docs/world.md): at a waypoint passed through, "
-                   "the direction of travel snaps to the next one while the speed carries over")
-def test_a_sharp_corner_never_changes_her_velocity_faster_than_she_accelerates():
-    """A U-turn at a waypoint passed through: a walker slows, turns and sets off again, so
-    her world velocity changes by at most ACCEL per second (with 10 % for the sub-steps)."""
-    states = run(person(path=[dict(to=[4.0, 0.0], speed=0.8), dict(to=[0.0, 0.3], speed=0.8)]), 12.0)
+@pytest.mark.parametrize("turn_deg", [0, 30, 90, 150, 176, 180])
+def test_a_corner_never_changes_her_velocity_faster_than_she_accelerates(turn_deg):
+    """A corner at a waypoint passed through, straight on to a U-turn: a walker rounds it or
+    slows, turns and sets off again, so her world velocity changes by at most ACCEL per
+    second (with 10 % for the sub-steps), and she still ends on her last waypoint."""
+    turn = math.radians(turn_deg)
+    end = [4.0 + 3.0 * math.cos(turn), 3.0 * math.sin(turn)]
+    states = run(person(path=[dict(to=[4.0, 0.0], speed=1.2), dict(to=end, speed=1.2)]), 12.0)
     velocity = np.array([[s.vx, s.vy] for s in states])
     jumps = np.linalg.norm(np.diff(velocity, axis=0), axis=1) / DT
     assert jumps.max() <= 1.1 * ACCEL
+    assert (states[-1].x, states[-1].y) == pytest.approx(end, abs=1e-3) and states[-1].speed == 0.0
 
 
 def test_wait_then_turn_in_place():
