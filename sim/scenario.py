@@ -19,7 +19,7 @@ from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
 from sim.humans.config import WalkTo
-from sim.humans.motion import corner_arc
+from sim.humans.motion import CORNER_CUT, corner_arc
 from sim.robot import RobotConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -162,8 +162,6 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
         if hit:
             raise ConfigError(source, f"people[{i}].start",
                               f"({here[0]:.2f}, {here[1]:.2f}) {_inside(hit, PERSON_CLEARANCE)}")
-        fastest = person.speed_scale * max([1.0] + [e.speed_scale for e in person.events
-                                                    if hasattr(e, "speed_scale")])
         for j, step in enumerate(person.path):
             if not hasattr(step, "to"):
                 continue
@@ -172,24 +170,49 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
             hit = layout.contains_obstacle(there, PERSON_CLEARANCE)
             if hit:
                 raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] {_inside(hit, PERSON_CLEARANCE)}")
-            _check_walk(layout, here, there, source, where, "the walk")
-            following = person.path[(j + 1) % len(person.path)] if j + 1 < len(person.path) or person.loop \
-                else None
-            if isinstance(following, WalkTo):  # a corner she rounds, cutting inside it
-                arc = corner_arc(here, there, np.array(following.to), step.speed * fastest)
-                for a, b in zip(arc[:-1], arc[1:]):
-                    _check_walk(layout, a, b, source, where, "the rounded corner")
+            hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
+            if hit:
+                through = "leaves the arena's floor" if hit == OUTSIDE else f"goes through {hit}"
+                raise ConfigError(source, where, f"the walk from ({here[0]:.2f}, {here[1]:.2f}) to "
+                                  f"[{there[0]:.2f}, {there[1]:.2f}] {through}")
             here = there
 
 
-def _check_walk(layout: ArenaLayout, here: np.ndarray, there: np.ndarray, source: str, where: str,
-                what: str) -> None:
-    """A person's straight walk from ``here`` to ``there`` (m) must keep PERSON_CLEARANCE."""
-    hit = layout.segment_blocked(here, there, PERSON_CLEARANCE)
-    if hit:
-        through = "leaves the arena's floor" if hit == OUTSIDE else f"goes through {hit}"
-        raise ConfigError(source, where, f"{what} from ({here[0]:.2f}, {here[1]:.2f}) to "
-                          f"[{there[0]:.2f}, {there[1]:.2f}] {through}")
+CUT_HALVINGS = 8
+"""Bisection steps for the cut of a corner whose rounding at CORNER_CUT is blocked."""
+
+
+def corner_cuts(s: Scenario, layout: ArenaLayout) -> tuple[tuple[float, ...], ...]:
+    """Per person and path step of a checked scenario, how far (m) her rounded path may pass
+    from that step's waypoint (``MotionModel``'s ``corner_cuts``): CORNER_CUT, or where the
+    rounding at her walking speed would come within PERSON_CLEARANCE of an obstacle (a door
+    jamb inside the corner), the largest cut that keeps clear of it (0: she stops on the
+    waypoint and turns there)."""
+    return tuple(_person_corner_cuts(person, layout) for person in s.people)
+
+
+def _person_corner_cuts(person: PersonConfig, layout: ArenaLayout) -> tuple[float, ...]:
+    fastest = person.speed_scale * max([1.0] + [e.speed_scale for e in person.events
+                                                if hasattr(e, "speed_scale")])
+    path = person.path
+    cuts = [CORNER_CUT] * len(path)
+    here = np.array([person.start.x, person.start.y])
+    for j, step in enumerate(path):
+        if not isinstance(step, WalkTo):
+            continue
+        there = np.array(step.to)
+        following = path[(j + 1) % len(path)] if j + 1 < len(path) or person.loop else None
+        if isinstance(following, WalkTo):
+            def clear(cut: float) -> bool:
+                arc = corner_arc(here, there, np.array(following.to), step.speed * fastest, cut)
+                return not any(layout.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
+            if not clear(CORNER_CUT):
+                lo, hi = 0.0, CORNER_CUT
+                for _ in range(CUT_HALVINGS):
+                    lo, hi = ((lo + hi) / 2, hi) if clear((lo + hi) / 2) else (lo, (lo + hi) / 2)
+                cuts[j] = lo
+        here = there
+    return tuple(cuts)
 
 
 def scenario_fields() -> list[tuple[str, str, str, str]]:

@@ -18,7 +18,7 @@ from sim.groundtruth import CameraPose
 from sim.humans import Person, add_person, derive_lookalike
 from sim.humans.crowd import Crowd
 from sim.robot import BASE_LINK_BODY, CAMERA_LINK_BODY, add_dingo, camera_mount
-from sim.scenario import Scenario, check_geometry
+from sim.scenario import Scenario, check_geometry, corner_cuts
 
 NEAR_CLIP = 0.02
 """Near clipping distance of the camera (m): a person 0.3 m away is still rendered."""
@@ -67,7 +67,8 @@ class World:
         mujoco.mj_forward(self.model, self.data)
         self.robot = DingoBase(self.model, self.data, scenario.robot)
         robot_radius = float(np.linalg.norm(self.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0)), axis=1).max())
-        self.crowd = Crowd(scenario.people, robot_radius, self.layout.obstacles)
+        self.crowd = Crowd(scenario.people, robot_radius, self.layout.obstacles,
+                           corner_cuts(scenario, self.layout))
         self.people = [Person(self.model, self.data, p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.names = [p.name for p in scenario.people]
         self.target_index = self.names.index(scenario.follow.target)

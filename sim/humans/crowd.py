@@ -103,11 +103,14 @@ class SteeredMotion(PlanarMotion):
 class Crowd:
     """The motions of ``people`` (resolved PersonConfigs), in their order, around a robot
     seen as a disc of ``robot_radius`` (m), in an arena of ``obstacles``
-    (ArenaLayout.obstacles)."""
+    (ArenaLayout.obstacles); ``corner_cuts`` (sim.scenario.corner_cuts), per person, how
+    far her path may cut each corner (None: MotionModel's default)."""
 
-    def __init__(self, people: tuple[PersonConfig, ...], robot_radius: float, obstacles=()):
+    def __init__(self, people: tuple[PersonConfig, ...], robot_radius: float, obstacles=(),
+                 corner_cuts: tuple[tuple[float, ...], ...] | None = None):
         self.robot_radius = float(robot_radius)
-        self.scripts = [MotionModel(p) for p in people]
+        cuts = corner_cuts if corner_cuts is not None else (None,) * len(people)
+        self.scripts = [MotionModel(p, c) for p, c in zip(people, cuts)]
         self.radii = [collision_radius(p.body, float(p.shoulder_width)) for p in people]
         shapes = obstacle_shapes(obstacles)
         reach = {"social_force": social_force.WALL_RANGE, "orca": orca.RANGE}

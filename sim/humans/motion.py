@@ -8,7 +8,7 @@ starts walking while still turning (and stands while the goal is more than 90 de
 off). She brakes to stop exactly on a waypoint that is followed by a wait, a turn or
 the end of the path. A waypoint followed by more walking is a corner she rounds: she
 slows to the speed whose turning radius (speed^2 / ACCEL) keeps her path within
-``CORNER_CUT`` of the waypoint, and heads for the next goal once she is that radius
+``CORNER_CUT`` of the waypoint (less where the arena leaves less room, ``corner_cuts``), and heads for the next goal once she is that radius
 times tan(turn / 2) from it (a U-turn: she stops on it, turns and sets off). The
 heading turns toward the goal (or the commanded heading) at most at ``YAW_RATE``.
 Integration runs in sub-steps of at most ``MAX_DT``.
@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -103,7 +104,9 @@ class MotionModel(PlanarMotion):
     hence the same floats, without the calls).
     """
 
-    def __init__(self, cfg: PersonConfig):
+    def __init__(self, cfg: PersonConfig, corner_cuts: Sequence[float] | None = None):
+        """``corner_cuts``: per path step, the farthest (m) her path may pass from that
+        step's waypoint when she rounds it (default CORNER_CUT for every step)."""
         path = cfg.path
         self._n = len(path)
         self._loop = cfg.loop
@@ -120,6 +123,9 @@ class MotionModel(PlanarMotion):
             following = i + 1 if i + 1 < self._n else (0 if self._loop else None)
             stops = k == _APPROACH or following is None or self._kind[following] > _APPROACH
             self._corner_into.append(None if stops else following)
+        self._cut = [CORNER_CUT] * self._n if corner_cuts is None else [float(c) for c in corner_cuts]
+        if len(self._cut) != self._n:
+            raise ValueError(f"{len(self._cut)} corner cuts for a path of {self._n} steps")
         self._scale = float(cfg.speed_scale)
         self._speed_events = sorted(
             ((float(e.at), float(e.speed_scale)) for e in cfg.events
@@ -291,7 +297,7 @@ class MotionModel(PlanarMotion):
         wx, wy = self._param[index]
         following = self._corner_into[index]
         nx, ny = self._param[following] if self._kind[following] == _WALK_TO else (rx, ry)
-        return corner_turn(wx - self._x, wy - self._y, nx - wx, ny - wy)
+        return corner_turn(wx - self._x, wy - self._y, nx - wx, ny - wy, self._cut[index])
 
     def _turned(self, heading: float, step: float) -> float:
         """The yaw turned toward ``heading`` by at most ``step`` (rad)."""
@@ -304,10 +310,10 @@ class MotionModel(PlanarMotion):
         return (yaw + turn + PI) % TWO_PI - PI
 
 
-def corner_turn(ax: float, ay: float, bx: float, by: float) -> tuple[float, float]:
+def corner_turn(ax: float, ay: float, bx: float, by: float, cut: float = CORNER_CUT) -> tuple[float, float]:
     """(tan(turn / 2), largest turning radius (m)) of a corner walked in along (ax, ay) and
     out along (bx, by) (m; the out leg's length counts): the radius keeps the rounded path
-    within CORNER_CUT of the corner and starts the turn at most halfway along the out leg;
+    within ``cut`` (m) of the corner and starts the turn at most halfway along the out leg;
     (0, inf) straight on, (0, 0) a U-turn (she stops on the corner)."""
     into, on = math.hypot(ax, ay), math.hypot(bx, by)
     if into <= ARRIVED or on <= ARRIVED:
@@ -319,19 +325,19 @@ def corner_turn(ax: float, ay: float, bx: float, by: float) -> tuple[float, floa
         return 0.0, 0.0
     tan_half = math.sqrt((1.0 - cos_turn) / (1.0 + cos_turn))
     cos_half = math.sqrt(0.5 * (1.0 + cos_turn))
-    radius = CORNER_CUT * cos_half / (1.0 - cos_half)
+    radius = cut * cos_half / (1.0 - cos_half)
     return tan_half, min(radius, 0.5 * on / tan_half)
 
 
 def corner_arc(before: np.ndarray, corner: np.ndarray, after: np.ndarray, speed: float,
-               points: int = 8) -> np.ndarray:
+               cut: float = CORNER_CUT, points: int = 8) -> np.ndarray:
     """(points, 2) points (m) of her rounded path at the ``corner`` waypoint between the legs
     from ``before`` and on to ``after``, walked at up to ``speed`` (m/s): the circle of
     radius min(speed^2 / ACCEL, corner_turn's radius) tangent to both legs, from where it
     leaves the first to where it rejoins the second (the corner itself when she goes
     straight on or stops on it)."""
     into, out = corner - before, after - corner
-    tan_half, radius = corner_turn(*into, *out)
+    tan_half, radius = corner_turn(*into, *out, cut)
     radius = min(radius, speed * speed / ACCEL)
     if not tan_half or not radius:
         return corner[None, :]

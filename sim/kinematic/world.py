@@ -30,7 +30,7 @@ from sim.humans.crowd import Crowd
 from sim.kinematic.geometry import Column, box_point_distance, boxes_overlap, prism_touches_column
 from sim.kinematic.robot import KinematicBase, robot_geometry
 from sim.robot import camera_mount
-from sim.scenario import Scenario, check_geometry
+from sim.scenario import Scenario, check_geometry, corner_cuts
 
 BLOCK_TOLERANCE = 1e-3
 """How close (m, along the blocked arc, about) a blocked base stops short of the obstacle."""
@@ -56,24 +56,27 @@ def _layout(arena: ArenaConfig) -> ArenaLayout:
 
 
 CHECKED_LIMIT = 4096
-_CHECKED: set = set()
-"""Scenario geometries (arena, robot start, people's starts and paths) check_geometry passed."""
+_CHECKED: dict = {}
+"""Scenario geometries (arena, robot start, people's starts, paths and speeds) that
+check_geometry passed, with their corner_cuts."""
 
 
-def _arena_layout(scenario: Scenario, source: str) -> ArenaLayout:
+def _arena_layout(scenario: Scenario, source: str) -> tuple[ArenaLayout, tuple[tuple[float, ...], ...]]:
     """The arena's walls and furniture (built into a throwaway spec once per arena: the
     lighting, which only rendering needs, is left at its default), with the scenario's
-    start poses and waypoints checked against them as the MuJoCo world checks them."""
+    start poses and waypoints checked against them as the MuJoCo world checks them, and
+    the people's corner cuts in it."""
     arena = dataclasses.replace(scenario.arena, lighting=LightingConfig())
     layout = _layout(arena)
     start = scenario.robot.start
-    key = (arena, start.x, start.y, tuple((p.start, p.path, p.loop) for p in scenario.people))
+    key = (arena, start.x, start.y,
+           tuple((p.start, p.path, p.loop, p.speed_scale, p.events) for p in scenario.people))
     if key not in _CHECKED:
         check_geometry(scenario, layout, source)
         if len(_CHECKED) >= CHECKED_LIMIT:  # random start poses: keep the memory bounded
             _CHECKED.clear()
-        _CHECKED.add(key)
-    return layout
+        _CHECKED[key] = corner_cuts(scenario, layout)
+    return layout, _CHECKED[key]
 
 
 class KinematicPerson:
@@ -96,11 +99,11 @@ class KinematicWorld:
     def __init__(self, scenario: Scenario, source: str, seed: int):
         del seed  # nothing random is drawn here (appearances only matter to rendering)
         self.scenario = scenario
-        self.layout = _arena_layout(scenario, source)
+        self.layout, cuts = _arena_layout(scenario, source)
         robot_cfg = scenario.robot
         self.robot = KinematicBase(robot_cfg, robot_geometry(float(robot_cfg.camera_height),
                                                              float(robot_cfg.camera_pitch)))
-        self.crowd = Crowd(scenario.people, self.robot.geometry.bound, self.layout.obstacles)
+        self.crowd = Crowd(scenario.people, self.robot.geometry.bound, self.layout.obstacles, cuts)
         self.people = [KinematicPerson(p, m) for p, m in zip(scenario.people, self.crowd.motions)]
         self.target_index = [p.name for p in scenario.people].index(scenario.follow.target)
         self.camera = CameraModel(scenario.camera.intrinsics(), camera_mount(robot_cfg))

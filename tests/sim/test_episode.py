@@ -7,13 +7,16 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 import yaml
 
 from mpf.cli import main
+from sim.humans.motion import CORNER_CUT
+from sim.kinematic import KinematicWorld
 from sim.observers import groundtruth_columns
 from sim.plot import SIZE_PX
-from sim.scenario import SCENES_DIR
+from sim.scenario import PERSON_CLEARANCE, SCENES_DIR, corner_cuts, load_scenario, resolve_scenario
 from tests.sim import scenes
 
 
@@ -112,11 +115,6 @@ def _mutations():
          "people[0].path[1].to: [3.00, 2.00] is off the arena's floor (beyond its walls or within 0.25 m of them)"),
         ("walk through a pillar", edit(lambda d: d["people"][0]["path"].insert(1, {"to": [6.0, -0.8]})),
          "goes through arena/pillar_0"),
-        ("corner cut round a door jamb", edit(lambda d: d["people"][1].update(
-            start=dict(x=8.0, y=0.99, yaw=3.1416),
-            path=[{"to": [6.34, 0.99], "speed": 1.2}, {"to": [6.34, 3.0], "speed": 1.2}])),
-         "people[1].path[0].to: the rounded corner from (6.62, 1.00) to [6.55, 1.03] goes through "
-         "arena/corridor_left_1"),
         ("duplicate name", edit(lambda d: d["people"][2].update(name="alice")), "people[2].name: 'alice' is used twice"),
         ("unknown colour", edit(lambda d: d["people"][0]["appearance"].update(top="plaid")), "unknown colour 'plaid'"),
         ("bad resolution", edit(lambda d: d["camera"].update(resolution=[640, 480])), "resolution 640x480 is not allowed"),
@@ -126,6 +124,22 @@ def _mutations():
         ("look-alike cycle", edit(lambda d: d["people"][0].update(like="bob")), "makes a cycle of look-alikes"),
         ("fps", edit(lambda d: d["camera"].update(fps=25)), "camera.fps: 25 is not allowed; expected one of 6, 15, 30"),
     ]
+
+
+def test_a_corner_round_a_door_jamb_is_cut_less_and_keeps_clear_of_it(tmp_path):
+    """A turn into a side doorway whose legs pass 0.26 m from the jamb: rounded by the full
+    CORNER_CUT her body would clip it, so her cut there shrinks and her path keeps clear."""
+    data = _default_scene()
+    data["people"][1].update(start=dict(x=8.0, y=0.99, yaw=3.1416),
+                             path=[{"to": [6.34, 0.99], "speed": 1.2}, {"to": [6.34, 3.0], "speed": 1.2}])
+    scenario, source = load_scenario(str(scenes.write(tmp_path, data, "jamb.yaml")))
+    resolved = resolve_scenario(scenario, 0)
+    world = KinematicWorld(resolved, source, 0)
+    cuts = corner_cuts(resolved, world.layout)
+    assert 0.0 < cuts[1][0] < CORNER_CUT and cuts[0] == (CORNER_CUT,) * len(resolved.people[0].path)
+    path = [world.crowd.scripts[1].advance(0.02 * k, (-50.0, 0.0)) for k in range(1, 400)]
+    assert not any(world.layout.contains_obstacle(np.array([s.x, s.y]), PERSON_CLEARANCE - 0.01) for s in path)
+    assert (path[-1].x, path[-1].y) == pytest.approx((6.34, 3.0), abs=1e-3)
 
 
 @pytest.mark.parametrize("label, data, message", _mutations(), ids=[m[0] for m in _mutations()])
