@@ -113,10 +113,13 @@ faults:
             hold: 2.0
             speed: 1.2
             similarity: 1.0
-    wrong_person_bound: 4.0
+    wrong_person_bound: 4.5
     why: >
       While an identical twin stands between robot and target she hides the target
       and no appearance model can tell them apart, so following her is expected for as
-      long as she stays on the line (2.0 s) plus her walk back into the doorway, out of
-      view (about 1.5 s at 1.2 m/s): 3.5 s, rounded up to 4.0 s. More means the
-      pipeline kept her after she left.
+      long as she hides the target: her walk onto the line, her 2.0 s there and her walk
+      back. Set at 4.0 s (2.0 s plus about 1.5 s walking back, rounded up) when people
+      turned corners without slowing; since they slow at corners (c3b34fc) the ground
+      truth of the three seeds shows the target under 30 % visible behind her from 7.73 s
+      to 11.60-11.73 s, 3.9-4.0 s, so the bound is that plus the same 0.5 s: 4.5 s. More
+      means the pipeline kept her after she left.
