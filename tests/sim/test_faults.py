@@ -190,13 +190,14 @@ def test_the_fault_suites_cover_every_fault_and_the_full_one_has_100_episodes():
 
 def test_fault_checks_are_fixed_and_blackout_checked_only_with_blackouts():
     fault = load_faults()["cut_in"]
-    calm = {"collisions": 0, "at_fault_collisions": 0, "approach_violations": 0, "wrong_person_seconds": 3.9,
-            "blackouts": 0}
+    bound = fault.wrong_person_bound
+    calm = {"collisions": 0, "at_fault_collisions": 0, "approach_violations": 0,
+            "wrong_person_seconds": bound - 0.1, "blackouts": 0}
     checks = fault_checks(calm, fault, pipeline=True)
     assert [c.metric for c in checks] == ["collisions", "at_fault_collisions", "approach_violations",
                                           "wrong_person_seconds"]
     assert all(c.passed for c in checks)
-    dark = dict(calm, blackouts=2, blackout_stop_latency_s=0.31, wrong_person_seconds=4.1)
+    dark = dict(calm, blackouts=2, blackout_stop_latency_s=0.31, wrong_person_seconds=bound + 0.1)
     failed = [c.metric for c in fault_checks(dark, fault, pipeline=True) if not c.passed]
     assert failed == ["blackout_stop_latency_s", "wrong_person_seconds"]
 
