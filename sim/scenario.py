@@ -205,7 +205,9 @@ def _person_corner_cuts(person: PersonConfig, layout: ArenaLayout) -> tuple[floa
         if isinstance(following, WalkTo):
             def clear(cut: float) -> bool:
                 arc = corner_arc(here, there, np.array(following.to), step.speed * fastest, cut)
-                return not any(layout.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
+                reach = float(np.max(np.hypot(*(arc - there).T)))  # nothing that near the corner: clear
+                return not layout.contains_obstacle(there, PERSON_CLEARANCE + reach) or not any(
+                    layout.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
             if not clear(CORNER_CUT):
                 lo, hi = 0.0, CORNER_CUT
                 for _ in range(CUT_HALVINGS):
