@@ -19,7 +19,7 @@ from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
 from sim.humans.config import WalkTo
-from sim.humans.motion import CORNER_CUT, corner_arc
+from sim.humans.motion import CORNER_CUT, corner_arc, corner_into
 from sim.robot import RobotConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -197,17 +197,17 @@ def _person_corner_cuts(person: PersonConfig, layout: ArenaLayout) -> tuple[floa
     path = person.path
     cuts = [CORNER_CUT] * len(path)
     here = np.array([person.start.x, person.start.y])
-    for j, step in enumerate(path):
+    for j, (step, into) in enumerate(zip(path, corner_into(person))):
         if not isinstance(step, WalkTo):
             continue
         there = np.array(step.to)
-        following = path[(j + 1) % len(path)] if j + 1 < len(path) or person.loop else None
-        if isinstance(following, WalkTo):
+        following = None if into is None else path[into]
+        if isinstance(following, WalkTo):  # not a corner into an approach: its end moves with the robot
             def clear(cut: float) -> bool:
                 arc = corner_arc(here, there, np.array(following.to), step.speed * fastest, cut)
-                reach = float(np.max(np.hypot(*(arc - there).T)))  # nothing that near the corner: clear
-                return not layout.contains_obstacle(there, PERSON_CLEARANCE + reach) or not any(
-                    layout.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
+                reach = float(np.max(np.hypot(*(arc - there).T)))  # the arc lies within reach of the corner
+                local = layout.near(there, PERSON_CLEARANCE + reach)
+                return not any(local.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
             if not clear(CORNER_CUT):
                 lo, hi = 0.0, CORNER_CUT
                 for _ in range(CUT_HALVINGS):

@@ -4,6 +4,7 @@ Pure numpy; no MuJoCo objects. World-frame metres, yaw in radians about +z.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -139,6 +140,12 @@ class ArenaLayout:
         if not any(r.contains(p) for r in self.regions):
             return OUTSIDE
         return None
+
+    def near(self, point, reach: float) -> "ArenaLayout":
+        """This layout with only the obstacles within ``reach`` (m) of ``point`` (2,): the same
+        answers for any point or segment lying within ``reach - margin`` of ``point``."""
+        p = np.asarray(point, dtype=float)[:2]
+        return dataclasses.replace(self, obstacles=tuple(ob for ob in self.obstacles if ob.distance(p) <= reach))
 
     def segment_blocked(self, p, q, margin: float = 0.0) -> str | None:
         """Name of the first obstacle (in `obstacles` order) within `margin` (m) of the segment

@@ -116,13 +116,7 @@ class MotionModel(PlanarMotion):
         self._param = [tuple(map(float, s.to)) if k == _WALK_TO else float(s.approach_robot) if k == _APPROACH
                        else float(s.turn) if k == _TURN else float(s.wait) for s, k in zip(path, self._kind)]
         self._cruise = [float(s.speed) if k <= _APPROACH else 0.0 for s, k in zip(path, self._kind)]
-        # the walk a waypoint is a corner into, or None: she stops on her goal (approaching
-        # the robot, or no walk follows)
-        self._corner_into: list[int | None] = []
-        for i, k in enumerate(self._kind):
-            following = i + 1 if i + 1 < self._n else (0 if self._loop else None)
-            stops = k == _APPROACH or following is None or self._kind[following] > _APPROACH
-            self._corner_into.append(None if stops else following)
+        self._corner_into = corner_into(cfg)
         self._cut = [CORNER_CUT] * self._n if corner_cuts is None else [float(c) for c in corner_cuts]
         if len(self._cut) != self._n:
             raise ValueError(f"{len(self._cut)} corner cuts for a path of {self._n} steps")
@@ -136,6 +130,7 @@ class MotionModel(PlanarMotion):
         self._x, self._y = float(cfg.start.x), float(cfg.start.y)
         self._yaw = _wrap(float(cfg.start.yaw))
         self._vx = self._vy = 0.0
+        self._turn = (0.0, math.inf)  # corner_turn of the current corner, set by _step_done
         self._t = 0.0
         self._index = 0 if path else None
         self._waited = 0.0
@@ -207,9 +202,10 @@ class MotionModel(PlanarMotion):
                 return self._stopped(remaining)
             if remaining <= ARRIVED:
                 return True
-            tan_half, radius = self._corner(index, rx, ry)
+            self._turn = tan_half, radius = self._corner(index, rx, ry)
             speed = math.hypot(self._vx, self._vy)
-            turn_at = min(speed * speed / ACCEL, radius) * tan_half if tan_half else 0.0
+            reach = speed * speed / ACCEL
+            turn_at = (reach if reach < radius else radius) * tan_half if tan_half else 0.0
             return remaining <= turn_at + speed * MAX_DT  # or she would pass it this sub-step
         if kind == _APPROACH:
             return self._stopped(math.hypot(rx - self._x, ry - self._y) - param)
@@ -257,10 +253,10 @@ class MotionModel(PlanarMotion):
             brake = BRAKE * step  # a little under her most, so the last sub-step can land on it
             limit = math.sqrt(0.25 * brake * brake + 2.0 * BRAKE * ACCEL * remaining) - 0.5 * brake
         else:
-            tan_half, radius = self._corner(index, rx, ry)
+            tan_half, radius = self._turn  # _step_done's, for this step at this position
             limit = math.inf if not tan_half else math.sqrt(
                 0.25 * step * step + ACCEL * radius
-                + 2.0 * ACCEL * max(remaining - radius * tan_half, 0.0)) - 0.5 * step
+                + 2.0 * ACCEL * (remaining - radius * tan_half if remaining > radius * tan_half else 0.0)) - 0.5 * step
         if limit < target:
             target = limit
         vx, vy = self._steered(target * ux, target * uy, moving, step)
@@ -284,9 +280,14 @@ class MotionModel(PlanarMotion):
             return vx + dvx, vy + dvy
         wanted = math.hypot(wx, wy)
         gap = math.atan2(vx * wy - vy * wx, vx * wx + vy * wy) if wanted > 0.0 else 0.0
-        turn = min(abs(gap), step / moving)
-        spare = math.sqrt(max(step * step - (moving * turn) ** 2, 0.0))
-        speed = min(max(wanted, moving - spare), moving + spare)
+        turn = gap if gap >= 0.0 else -gap  # min(|gap|, step / moving), spelled out
+        if step / moving < turn:
+            turn = step / moving
+        spare = step * step - (moving * turn) ** 2
+        spare = math.sqrt(spare) if spare > 0.0 else 0.0
+        speed = wanted if wanted > moving - spare else moving - spare  # wanted, clamped
+        if moving + spare < speed:
+            speed = moving + spare
         turn = turn if gap >= 0.0 else -turn
         c, s = math.cos(turn), math.sin(turn)
         return (vx * c - vy * s) * speed / moving, (vx * s + vy * c) * speed / moving
@@ -308,6 +309,19 @@ class MotionModel(PlanarMotion):
         if step < turn:
             turn = step
         return (yaw + turn + PI) % TWO_PI - PI
+
+
+def corner_into(cfg: PersonConfig) -> list[int | None]:
+    """Per path step, the index of the walk its waypoint is a corner into, or None where she
+    stops on her goal (a step that is no WalkTo, one that no walk follows, or the path's
+    end)."""
+    path, walks = cfg.path, (WalkTo, ApproachRobot)
+    corners: list[int | None] = []
+    for i, step in enumerate(path):
+        following = i + 1 if i + 1 < len(path) else (0 if cfg.loop else None)
+        walks_on = isinstance(step, WalkTo) and following is not None and isinstance(path[following], walks)
+        corners.append(following if walks_on else None)
+    return corners
 
 
 def corner_turn(ax: float, ay: float, bx: float, by: float, cut: float = CORNER_CUT) -> tuple[float, float]:

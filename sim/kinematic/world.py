@@ -57,8 +57,9 @@ def _layout(arena: ArenaConfig) -> ArenaLayout:
 
 CHECKED_LIMIT = 4096
 _CHECKED: dict = {}
-"""Scenario geometries (arena, robot start, people's starts, paths and speeds) that
-check_geometry passed, with their corner_cuts."""
+"""Scenario geometries (arena, robot start, people's starts and paths) check_geometry passed."""
+_CUTS: dict = {}
+"""The people's corner_cuts per geometry and walking speeds."""
 
 
 def _arena_layout(scenario: Scenario, source: str) -> tuple[ArenaLayout, tuple[tuple[float, ...], ...]]:
@@ -69,14 +70,22 @@ def _arena_layout(scenario: Scenario, source: str) -> tuple[ArenaLayout, tuple[t
     arena = dataclasses.replace(scenario.arena, lighting=LightingConfig())
     layout = _layout(arena)
     start = scenario.robot.start
-    key = (arena, start.x, start.y,
-           tuple((p.start, p.path, p.loop, p.speed_scale, p.events) for p in scenario.people))
+    key = (arena, start.x, start.y, tuple((p.start, p.path) for p in scenario.people))
     if key not in _CHECKED:
         check_geometry(scenario, layout, source)
-        if len(_CHECKED) >= CHECKED_LIMIT:  # random start poses: keep the memory bounded
-            _CHECKED.clear()
-        _CHECKED[key] = corner_cuts(scenario, layout)
-    return layout, _CHECKED[key]
+        _remember(_CHECKED, key, True)
+    cuts_key = (key, tuple((p.loop, p.speed_scale, p.events) for p in scenario.people))
+    if cuts_key not in _CUTS:
+        _remember(_CUTS, cuts_key, corner_cuts(scenario, layout))
+    return layout, _CUTS[cuts_key]
+
+
+def _remember(cache: dict, key, value) -> None:
+    """``cache[key] = value``, the cache emptied first when it holds CHECKED_LIMIT entries
+    (random start poses: keep the memory bounded)."""
+    if len(cache) >= CHECKED_LIMIT:
+        cache.clear()
+    cache[key] = value
 
 
 class KinematicPerson:
