@@ -6,6 +6,7 @@ the field, the bad value and what is allowed.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -18,8 +19,8 @@ from sim.camera import CameraConfig
 from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
-from sim.humans.config import WalkTo
-from sim.humans.motion import CORNER_CUT, corner_arc, corner_into
+from sim.humans.config import StartPose, Step, WalkTo
+from sim.humans.motion import CORNER_CUT, corner_arc, corner_into, corner_turn
 from sim.robot import RobotConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -178,6 +179,7 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
             here = there
 
 
+Point = tuple[float, float]
 CUT_HALVINGS = 8
 """Bisection steps for the cut of a corner whose rounding at CORNER_CUT is blocked."""
 
@@ -194,27 +196,82 @@ def corner_cuts(s: Scenario, layout: ArenaLayout) -> tuple[tuple[float, ...], ..
 def _person_corner_cuts(person: PersonConfig, layout: ArenaLayout) -> tuple[float, ...]:
     fastest = person.speed_scale * max([1.0] + [e.speed_scale for e in person.events
                                                 if hasattr(e, "speed_scale")])
-    path = person.path
-    cuts = [CORNER_CUT] * len(path)
-    here = np.array([person.start.x, person.start.y])
-    for j, (step, into) in enumerate(zip(path, corner_into(person))):
-        if not isinstance(step, WalkTo):
-            continue
-        there = np.array(step.to)
-        following = None if into is None else path[into]
-        if isinstance(following, WalkTo):  # not a corner into an approach: its end moves with the robot
-            def clear(cut: float) -> bool:
-                arc = corner_arc(here, there, np.array(following.to), step.speed * fastest, cut)
-                reach = float(np.max(np.hypot(*(arc - there).T)))  # the arc lies within reach of the corner
-                local = layout.near(there, PERSON_CLEARANCE + reach)
-                return not any(local.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
-            if not clear(CORNER_CUT):
-                lo, hi = 0.0, CORNER_CUT
-                for _ in range(CUT_HALVINGS):
-                    lo, hi = ((lo + hi) / 2, hi) if clear((lo + hi) / 2) else (lo, (lo + hi) / 2)
-                cuts[j] = lo
-        here = there
+    cuts = []
+    for corner in tight_corners(person.start, person.path, person.loop, layout):
+        if corner is None:
+            cuts.append(CORNER_CUT)
+        else:
+            *legs, speed = corner
+            cuts.append(arc_cut(*legs, speed * fastest, layout))
     return tuple(cuts)
+
+
+@functools.lru_cache(maxsize=1024)
+def tight_corners(start: StartPose, path: tuple[Step, ...], loop: bool, layout: ArenaLayout
+                  ) -> tuple[tuple[Point, Point, Point, float] | None, ...]:
+    """Per step of a person's path, None where her rounding keeps clear of every obstacle at
+    any speed (``_open_corner``), else the corner (the leg's start, the waypoint, the next
+    waypoint, m; the step's speed, m/s) for ``arc_cut``. Free of speeds, so episodes with
+    new random walking speeds reuse it."""
+    corners: list[tuple[Point, Point, Point, float] | None] = []
+    here = np.array([start.x, start.y])
+    for step, into in zip(path, corner_into(path, loop)):
+        following = None if into is None else path[into]
+        corner = None
+        if isinstance(step, WalkTo) and isinstance(following, WalkTo):  # not into an approach: its end moves
+            there, after = np.array(step.to), np.array(following.to)
+            if not _open_corner(here, there, after, layout):
+                corner = (tuple(here), tuple(there), tuple(after), float(step.speed))
+        corners.append(corner)
+        if isinstance(step, WalkTo):
+            here = np.array(step.to)
+    return tuple(corners)
+
+
+def _open_corner(here: np.ndarray, there: np.ndarray, after: np.ndarray, layout: ArenaLayout) -> bool:
+    """Whether the corner at ``there`` is rounded at CORNER_CUT at any walking speed: the
+    rounding at CORNER_CUT leaves the first leg ``reach`` m before the waypoint and rejoins
+    the second ``reach`` m after it, and at any speed the rounded path, and the chords
+    ``arc_cut`` walks, lie in the triangle of those three points; a triangle on one floor
+    region whose sides keep PERSON_CLEARANCE from every obstacle, with no obstacle inside
+    it, keeps it from all of them."""
+    into, out = there - here, after - there
+    tan_half, radius = corner_turn(*into, *out)
+    if not tan_half or not radius:
+        return True  # straight on or a U-turn: she passes or stops on the waypoint
+    reach = min(radius * tan_half, float(np.hypot(*into)), 0.5 * float(np.hypot(*out)))
+    corners = (there - reach * into / np.hypot(*into), there, there + reach * out / np.hypot(*out))
+    sides = zip(corners, corners[1:] + corners[:1])
+    return (all(layout.segment_blocked(a, b, PERSON_CLEARANCE) is None for a, b in sides)
+            and not any(_in_triangle(np.array([ob.cx, ob.cy]), *corners) for ob in layout.obstacles)
+            and any(all(r.contains(p) for p in corners) for r in layout.regions))
+
+
+def _in_triangle(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> bool:
+    """Whether point ``p`` lies in the triangle a b c (all (2,), m), its sides included."""
+    def cross(u: np.ndarray, v: np.ndarray, w: np.ndarray) -> float:
+        return float((v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]))
+    turns = (cross(a, b, p), cross(b, c, p), cross(c, a, p))
+    return min(turns) >= 0.0 or max(turns) <= 0.0
+
+
+def arc_cut(here: Point, there: Point, after: Point, speed: float, layout: ArenaLayout) -> float:
+    """The cut (m) of the corner at ``there`` between the legs from ``here`` and on to
+    ``after``, walked at ``speed`` (m/s): CORNER_CUT, or the largest cut whose rounded path
+    keeps PERSON_CLEARANCE from every obstacle (bisected, CUT_HALVINGS steps)."""
+    here, there, after = np.array(here), np.array(there), np.array(after)
+
+    def clear(cut: float) -> bool:
+        arc = corner_arc(here, there, after, speed, cut)
+        reach = float(np.max(np.hypot(*(arc - there).T)))  # the arc lies within reach of the corner
+        local = layout.near(there, PERSON_CLEARANCE + reach)
+        return not any(local.segment_blocked(a, b, PERSON_CLEARANCE) for a, b in zip(arc[:-1], arc[1:]))
+    if clear(CORNER_CUT):
+        return CORNER_CUT
+    lo, hi = 0.0, CORNER_CUT
+    for _ in range(CUT_HALVINGS):
+        lo, hi = ((lo + hi) / 2, hi) if clear((lo + hi) / 2) else (lo, (lo + hi) / 2)
+    return lo
 
 
 def scenario_fields() -> list[tuple[str, str, str, str]]:

@@ -22,7 +22,7 @@ from typing import Sequence
 import numpy as np
 
 from mpf.types import Pose2D
-from sim.humans.config import ApproachRobot, PersonConfig, SpeedEvent, Turn, WalkTo
+from sim.humans.config import ApproachRobot, PersonConfig, SpeedEvent, Step, Turn, WalkTo
 
 YAW_RATE = 2.0    # rad/s
 ACCEL = 1.5       # m/s^2, both speeding up and braking
@@ -116,7 +116,7 @@ class MotionModel(PlanarMotion):
         self._param = [tuple(map(float, s.to)) if k == _WALK_TO else float(s.approach_robot) if k == _APPROACH
                        else float(s.turn) if k == _TURN else float(s.wait) for s, k in zip(path, self._kind)]
         self._cruise = [float(s.speed) if k <= _APPROACH else 0.0 for s, k in zip(path, self._kind)]
-        self._corner_into = corner_into(cfg)
+        self._corner_into = corner_into(path, cfg.loop)
         self._cut = [CORNER_CUT] * self._n if corner_cuts is None else [float(c) for c in corner_cuts]
         if len(self._cut) != self._n:
             raise ValueError(f"{len(self._cut)} corner cuts for a path of {self._n} steps")
@@ -311,14 +311,14 @@ class MotionModel(PlanarMotion):
         return (yaw + turn + PI) % TWO_PI - PI
 
 
-def corner_into(cfg: PersonConfig) -> list[int | None]:
-    """Per path step, the index of the walk its waypoint is a corner into, or None where she
-    stops on her goal (a step that is no WalkTo, one that no walk follows, or the path's
-    end)."""
-    path, walks = cfg.path, (WalkTo, ApproachRobot)
+def corner_into(path: tuple[Step, ...], loop: bool) -> list[int | None]:
+    """Per step of a person's ``path`` (restarted after its end when ``loop``), the index of
+    the walk its waypoint is a corner into, or None where she stops on her goal (a step that
+    is no WalkTo, one that no walk follows, or the path's end)."""
+    walks = (WalkTo, ApproachRobot)
     corners: list[int | None] = []
     for i, step in enumerate(path):
-        following = i + 1 if i + 1 < len(path) else (0 if cfg.loop else None)
+        following = i + 1 if i + 1 < len(path) else (0 if loop else None)
         walks_on = isinstance(step, WalkTo) and following is not None and isinstance(path[following], walks)
         corners.append(following if walks_on else None)
     return corners

@@ -16,7 +16,8 @@ from sim.humans.motion import CORNER_CUT
 from sim.kinematic import KinematicWorld
 from sim.observers import groundtruth_columns
 from sim.plot import SIZE_PX
-from sim.scenario import PERSON_CLEARANCE, SCENES_DIR, corner_cuts, load_scenario, resolve_scenario
+from sim.scenario import (PERSON_CLEARANCE, SCENES_DIR, arc_cut, builtin_names, corner_cuts, load_scenario,
+                          resolve_scenario, tight_corners)
 from tests.sim import scenes
 
 
@@ -140,6 +141,29 @@ def test_a_corner_round_a_door_jamb_is_cut_less_and_keeps_clear_of_it(tmp_path):
     path = [world.crowd.scripts[1].advance(0.02 * k, (-50.0, 0.0)) for k in range(1, 400)]
     assert not any(world.layout.contains_obstacle(np.array([s.x, s.y]), PERSON_CLEARANCE - 0.01) for s in path)
     assert (path[-1].x, path[-1].y) == pytest.approx((6.34, 3.0), abs=1e-3)
+
+
+def test_corners_passed_as_open_round_at_the_full_cut_at_any_speed():
+    """tight_corners leaves out the corners it proves clear at every speed: the full arc
+    check agrees on every built-in scene, from a slow walk to a run, and the door-jamb
+    corner above stays in."""
+    checked = 0
+    for name in builtin_names():
+        scenario, source = load_scenario(name)
+        resolved = resolve_scenario(scenario, 0)
+        layout = KinematicWorld(resolved, source, 0).layout
+        for person in resolved.people:
+            here = (person.start.x, person.start.y)
+            tight = tight_corners(person.start, person.path, person.loop, layout)
+            for j, step in enumerate(person.path):
+                following = person.path[(j + 1) % len(person.path)]
+                if tight[j] is None and hasattr(step, "to") and hasattr(following, "to") and (
+                        person.loop or j + 1 < len(person.path)):
+                    checked += 1
+                    assert all(arc_cut(here, step.to, following.to, speed, layout) == CORNER_CUT
+                               for speed in (0.3, 1.0, 1.8, 3.0)), (name, person.name, j)
+                here = getattr(step, "to", here)
+    assert checked >= 40  # 50 corners of the 17 scenes at this commit
 
 
 @pytest.mark.parametrize("label, data, message", _mutations(), ids=[m[0] for m in _mutations()])
