@@ -39,6 +39,11 @@ every 50 Hz tick made the kinematic state mode 4x slower on crowd_react; at 0.1 
 ran at 0.6x the speed of the same scene without react, at 0.25 s at 0.8x."""
 
 
+WALL_SUBSTEPS = 5
+"""Sub-steps (of STEP / 5 = 0.05 s) her relaxation and the walls' push are integrated in
+per choice (h^2 U0 / R_WALL^2 = 0.6: stable)."""
+
+
 class SteeredMotion(PlanarMotion):
     """A reacting person: her ``script`` and her steered planar state (same accessors as
     MotionModel: ``position``, ``velocity``, ``state``); ``walls`` the obstacles she sees."""
@@ -48,6 +53,7 @@ class SteeredMotion(PlanarMotion):
         s = script.state
         self._x, self._y, self._yaw = s.x, s.y, s.yaw
         self._vx = self._vy = 0.0
+        self._force_v = (0.0, 0.0)  # social force: her velocity where the last sub-steps ended (m/s)
         self._heading, self._turning = self._yaw, 0.0  # she turns toward heading (rad) for turning (s)
         self._state: MotionState | None = None
 
@@ -84,20 +90,37 @@ class SteeredMotion(PlanarMotion):
         share)] (m, m/s, m; share of the avoidance she takes, for ORCA) and her walls."""
         self._yaw, self._turning = self._turned(), 0.0
         preferred, limit = self.preferred()
-        walls = self.walls.surfaces(self._x, self._y)
         if self.react == "orca":
             vx, vy = orca.new_velocity(self._x, self._y, self._vx, self._vy, self.radius, preferred, limit,
-                                       others, walls, STEP)
+                                       others, self.walls.surfaces(self._x, self._y), STEP)
         else:
-            ax, ay = social_force.acceleration(self._x, self._y, self._vx, self._vy, self.radius, preferred,
-                                               others, walls)
-            vx, vy = self._vx + ax * STEP, self._vy + ay * STEP
-            speed = math.hypot(vx, vy)
-            if speed > limit:
-                vx, vy = vx * limit / speed, vy * limit / speed
+            vx, vy = self._social_force_walk(preferred, limit, others)
         self._vx, self._vy = vx, vy
         self._heading = math.atan2(vy, vx) if math.hypot(vx, vy) > MOVING else self.script.state.yaw
         self._state = None
+
+
+    def _social_force_walk(self, preferred: tuple[float, float], limit: float, others) -> tuple[float, float]:
+        """The velocity (m/s) she walks for the next STEP: the social force integrated over it
+        (semi-implicit Euler from the velocity the last integration ended at), as the
+        straight line from her position to where it ends. The other bodies' push is taken
+        once, where everyone is now; her relaxation and the walls' push, whose field is the
+        steepest (U0 / R_WALL^2 = 250 s^-2), in WALL_SUBSTEPS: one Euler step of STEP
+        overshoots it, and squeezed between a wall and the robot she swung from side to side
+        at up to 10 m/s^2."""
+        h = STEP / WALL_SUBSTEPS
+        x, y, (vx, vy) = self._x, self._y, self._force_v
+        bx, by = social_force.body_push(x, y, vx, vy, self.radius, others)
+        for _ in range(WALL_SUBSTEPS):
+            rx, ry = social_force.relaxation(vx, vy, preferred)
+            wx, wy = social_force.wall_push(self.radius, self.walls.surfaces(x, y))
+            vx, vy = vx + (rx + wx + bx) * h, vy + (ry + wy + by) * h
+            speed = math.hypot(vx, vy)
+            if speed > limit:
+                vx, vy = vx * limit / speed, vy * limit / speed
+            x, y = x + vx * h, y + vy * h
+        self._force_v = (vx, vy)
+        return (x - self._x) / STEP, (y - self._y) / STEP
 
 
 class Crowd:

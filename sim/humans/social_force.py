@@ -60,18 +60,22 @@ def repulsion(rx: float, ry: float, ovx: float, ovy: float, radii: float) -> tup
     return scale * (rx / d + dx / e), scale * (ry / d + dy / e)
 
 
-def acceleration(x: float, y: float, vx: float, vy: float, radius: float, preferred: tuple[float, float],
-                 others, walls) -> tuple[float, float]:
-    """Her acceleration (m/s^2) at (x, y) (m) with velocity (vx, vy) (m/s): relaxation to
-    ``preferred`` (m/s), the repulsion of ``others`` = [(x, y, vx, vy, radius, share)]
-    (m, m/s, m; share, ORCA's, unused here), each weighted by the field of view, and the
-    push of ``walls`` = [(outward normal x, y, signed distance of her centre (m))] within
-    WALL_RANGE."""
-    ax, ay = (preferred[0] - vx) / TAU, (preferred[1] - vy) / TAU
+def wall_push(radius: float, walls) -> tuple[float, float]:
+    """Push (m/s^2) on her disc of ``radius`` (m) from ``walls`` = [(outward normal x, y,
+    signed distance of her centre (m))] within WALL_RANGE."""
+    ax = ay = 0.0
     for nx, ny, distance in walls:
         push = U0 / R_WALL * math.exp(-(distance - radius) / R_WALL)
         ax += push * nx
         ay += push * ny
+    return ax, ay
+
+
+def body_push(x: float, y: float, vx: float, vy: float, radius: float, others) -> tuple[float, float]:
+    """Repulsion (m/s^2) on her at (x, y) (m) walking at (vx, vy) (m/s) from ``others`` =
+    [(x, y, vx, vy, radius, share)] (m, m/s, m; share, ORCA's, unused here), each weighted
+    by her field of view."""
+    ax = ay = 0.0
     speed = math.hypot(vx, vy)
     ex, ey = (vx / speed, vy / speed) if speed > 1e-6 else (0.0, 0.0)
     cos_phi = math.cos(PHI)
@@ -85,3 +89,8 @@ def acceleration(x: float, y: float, vx: float, vy: float, radius: float, prefer
         ax += weight * fx
         ay += weight * fy
     return ax, ay
+
+
+def relaxation(vx: float, vy: float, preferred: tuple[float, float]) -> tuple[float, float]:
+    """Her acceleration (m/s^2) toward ``preferred`` (m/s) from (vx, vy) (m/s)."""
+    return (preferred[0] - vx) / TAU, (preferred[1] - vy) / TAU

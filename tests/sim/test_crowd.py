@@ -73,7 +73,9 @@ def test_a_free_path_is_walked_on_time(tmp_path):
     scripted = build(tmp_path, {**data, "people": [{**free, "react": "none"}]}, KinematicWorld)
     steered = build(tmp_path, data, KinematicWorld)
     lags = [math.dist(standing_robot(scripted, t)[2][0], standing_robot(steered, t)[2][0]) for t in (1.0, 2.0, 3.0)]
-    assert max(lags) < 0.3 and lags[-1] < 0.1  # social force's relaxation lags her while the script speeds up
+    # social force relaxes toward her preferred velocity in TAU = 0.5 s: while the script speeds up
+    # (at 1.5 m/s^2) she falls up to 0.38 m behind (at 1 s), then catches up
+    assert max(lags) < 0.45 and lags[-1] < 0.1
 
 
 def test_bad_react_value_is_a_one_line_error(tmp_path):
