@@ -112,3 +112,26 @@ def test_a_person_passing_the_robot_keeps_off_the_corridor_wall(tmp_path, react)
     assert touched == set() and gap >= radius
     if react == "orca":  # social force holds her in front of the robot, between its push and the wall's
         assert math.dist(world.people_xy()[0], (-1.5, 0.5)) < 0.05  # past the robot and back on her script
+
+
+def test_a_walker_squeezing_past_the_robot_in_a_corridor_does_not_swing(tmp_path):
+    """Social force between the standing robot and the corridor's wall (2.5 m wide): her
+    velocity turns smoothly as she passes (one Euler step per 0.25 s choice swung her from
+    side to side, 2.6 m/s between choices), and she never touches the robot."""
+    walker = scenes.person("walker", 6.0, 0.5, math.pi, react="social_force",
+                           path=[{"to": [-1.5, 0.4], "speed": 1.1}])
+    data = scenes.scenario([walker, scenes.person("target", 12.0, -0.8)], target="target", duration=12.0,
+                           arena={"type": "corridor"})
+    world = build(tmp_path, data, KinematicWorld)
+    changes, touched, last = [], set(), None
+    while world.time < 12.0 - 1e-9:
+        world.update_people()
+        world.robot.control_step(world.time)
+        world.step(10)
+        touched |= world.touching()[0]
+        motion = world.crowd.motions[0]
+        if last is not None and motion.position[0] > -0.8:  # passing, not yet at her goal
+            changes.append(math.dist(motion.velocity, last))
+        last = motion.velocity
+    assert touched == set() and len(changes) > 300
+    assert max(changes) < 0.6  # m/s between choices 0.25 s apart: under 2.4 m/s^2
