@@ -37,8 +37,6 @@ STEP = 0.25
 crowds step at 0.25 s too); her script still runs in sub-steps of MAX_DT. Choosing at
 every 50 Hz tick made the kinematic state mode 4x slower on crowd_react; at 0.1 s it
 ran at 0.6x the speed of the same scene without react, at 0.25 s at 0.8x."""
-
-
 WALL_SUBSTEPS = 5
 """Sub-steps (of STEP / 5 = 0.05 s) her relaxation and the walls' push are integrated in
 per choice (h^2 U0 / R_WALL^2 = 0.6: stable)."""
@@ -98,7 +96,6 @@ class SteeredMotion(PlanarMotion):
         self._vx, self._vy = vx, vy
         self._heading = math.atan2(vy, vx) if math.hypot(vx, vy) > MOVING else self.script.state.yaw
         self._state = None
-
 
     def _social_force_walk(self, preferred: tuple[float, float], limit: float, others) -> tuple[float, float]:
         """The velocity (m/s) she walks for the next STEP: the social force integrated over it
