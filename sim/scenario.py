@@ -7,6 +7,7 @@ the field, the bad value and what is allowed.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -20,7 +21,7 @@ from sim.detector import DetectorNoise
 from sim.faults import FaultsConfig, cut_in_person
 from sim.humans import PersonConfig
 from sim.humans.config import StartPose, Step, WalkTo
-from sim.humans.motion import CORNER_CUT, corner_arc, corner_into, corner_turn
+from sim.humans.motion import CORNER_CUT, corner_arc, corner_into
 from sim.robot import RobotConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -230,17 +231,15 @@ def tight_corners(start: StartPose, path: tuple[Step, ...], loop: bool, layout: 
 
 def _open_corner(here: np.ndarray, there: np.ndarray, after: np.ndarray, layout: ArenaLayout) -> bool:
     """Whether the corner at ``there`` is rounded at CORNER_CUT at any walking speed: the
-    rounding at CORNER_CUT leaves the first leg ``reach`` m before the waypoint and rejoins
-    the second ``reach`` m after it, and at any speed the rounded path, and the chords
-    ``arc_cut`` walks, lie in the triangle of those three points; a triangle on one floor
-    region whose sides keep PERSON_CLEARANCE from every obstacle, with no obstacle inside
-    it, keeps it from all of them."""
-    into, out = there - here, after - there
-    tan_half, radius = corner_turn(*into, *out)
-    if not tan_half or not radius:
+    widest rounding (``corner_arc`` at any speed) leaves the first leg and rejoins the
+    second at two points, and at any speed the rounded path, and the chords ``arc_cut``
+    walks, lie in the triangle of those two points and the waypoint; a triangle on one
+    floor region whose sides keep PERSON_CLEARANCE from every obstacle, with no obstacle
+    inside it, keeps it from all of them."""
+    widest = corner_arc(here, there, after, math.inf)
+    if len(widest) == 1:
         return True  # straight on or a U-turn: she passes or stops on the waypoint
-    reach = min(radius * tan_half, float(np.hypot(*into)), 0.5 * float(np.hypot(*out)))
-    corners = (there - reach * into / np.hypot(*into), there, there + reach * out / np.hypot(*out))
+    corners = (widest[0], there, widest[-1])
     sides = zip(corners, corners[1:] + corners[:1])
     return (all(layout.segment_blocked(a, b, PERSON_CLEARANCE) is None for a, b in sides)
             and not any(_in_triangle(np.array([ob.cx, ob.cy]), *corners) for ob in layout.obstacles)
