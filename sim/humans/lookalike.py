@@ -46,8 +46,12 @@ def random_appearance(rng: np.random.Generator) -> Appearance:
 
 def _drift(colour: Colour, amount: float, names: tuple[str, ...],
            rng: np.random.Generator) -> Colour:
-    """``colour`` unchanged (amount 0), shifted by ``MAX_SHIFT * amount`` in a random RGB
-    direction (0 < amount < 1), or replaced by a clearly different palette colour (1)."""
+    """``colour`` unchanged (amount 0), shifted by exactly ``MAX_SHIFT * amount`` in a random
+    RGB direction (0 < amount < 1), or replaced by a clearly different palette colour (1).
+
+    A component that would leave the RGB cube is shifted the other way instead: each is
+    under MAX_SHIFT = 0.5, so one side always has room and the shift keeps its length
+    (clipped at the cube's faces, a drift from a saturated colour came out shorter)."""
     if amount <= 0.0:
         return colour
     base = rgb(colour)
@@ -55,8 +59,9 @@ def _drift(colour: Colour, amount: float, names: tuple[str, ...],
         far = [n for n in names if np.linalg.norm(rgb(n) - base) >= MIN_CHANGE]
         return _pick(tuple(far), rng)
     direction = rng.normal(size=3)
-    direction /= np.linalg.norm(direction)
-    shifted = np.clip(base + MAX_SHIFT * amount * direction, 0.0, 1.0)
+    shift = MAX_SHIFT * amount * direction / np.linalg.norm(direction)
+    outside = (base + shift < 0.0) | (base + shift > 1.0)
+    shifted = base + np.where(outside, -shift, shift)
     return tuple(float(c) for c in shifted)
 
 

@@ -1,6 +1,7 @@
 """Simulated people: scripted motion, gait, look-alikes, MuJoCo figures and runtime."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -14,6 +15,7 @@ from sim.humans import (Appearance, MotionModel, Person, PersonConfig, add_perso
                         derive_lookalike, rgb)
 from sim.humans.body import ANKLE_Z, SHOULDER_Z, BodyDims
 from sim.humans.figure import parts
+from sim.humans.lookalike import MAX_SHIFT
 from sim.humans.motion import ACCEL, CORNER_CUT, YAW_RATE
 
 DT = 0.02
@@ -197,6 +199,18 @@ def test_lookalike_drift_grows_as_similarity_falls():
     assert 0.0 < changes[0] < changes[1] < changes[2]
     lower = derive_lookalike(LOOK, 0.2, np.random.default_rng(1))
     assert lower.bottom != LOOK.bottom
+
+
+@pytest.mark.parametrize("similarity", (0.55, 0.58, 0.7, 0.9))
+def test_a_drifted_colour_is_exactly_its_similaritys_distance_away_even_from_a_saturated_one(similarity):
+    rng = np.random.default_rng(3)
+    want = MAX_SHIFT * 2.0 * (1.0 - similarity)
+    for name in ("red", "white", "black", "yellow"):  # near the RGB cube's faces
+        look = dataclasses.replace(LOOK, top=name)
+        for _ in range(100):
+            top = rgb(derive_lookalike(look, similarity, rng).top)
+            assert np.all((top >= 0.0) & (top <= 1.0))
+            assert np.linalg.norm(top - rgb(name)) == pytest.approx(want, abs=1e-9), name
 
 
 def test_every_part_is_a_small_closed_volume():
