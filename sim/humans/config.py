@@ -188,7 +188,9 @@ class PersonConfig:
     like: str | None = field(default=None, metadata=dict(
         doc="name of a person this one is a look-alike of"))
     similarity: float | Uniform = field(default=1.0, metadata=dict(
-        doc="look-alike similarity: 1 identical clothes, 0.5 same lower body, 0 independent",
+        doc="look-alike similarity: 1 identical clothes, 0.5 same lower body, 0 independent; "
+            "above 0.5 each top colour moves (1 - s) in RGB, below it each lower-body colour "
+            "(0.5 - s) (docs/world.md)",
         range=(0.0, 1.0)))
     start: StartPose = field(default_factory=StartPose, metadata=dict(doc="initial pose"))
     path: tuple[Step, ...] = field(default=(), metadata=dict(
