@@ -60,8 +60,8 @@ def _drift(colour: Colour, amount: float, names: tuple[str, ...],
         return _pick(tuple(far), rng)
     direction = rng.normal(size=3)
     shift = MAX_SHIFT * amount * direction / np.linalg.norm(direction)
-    outside = (base + shift < 0.0) | (base + shift > 1.0)
-    shifted = base + np.where(outside, -shift, shift)
+    moved = base + shift
+    shifted = np.where((moved < 0.0) | (moved > 1.0), base - shift, moved)
     return tuple(float(c) for c in shifted)
 
 
