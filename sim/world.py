@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from mpf.camera import CameraModel
+from mpf.configio import ConfigError
 from mpf.tracker.geometry import odom_to_base, rotation2d
 from mpf.types import Pose2D
 from sim.arenas import ArenaLayout, build_arena, light_scale_at, set_light_scale
@@ -16,6 +17,7 @@ from sim.base_controller import DingoBase
 from sim.camera import CAMERA_NAME, add_camera
 from sim.groundtruth import CameraPose
 from sim.humans import Person, add_person, derive_lookalike
+from sim.humans.config import JacketEvent
 from sim.humans.crowd import Crowd
 from sim.robot import BASE_LINK_BODY, CAMERA_LINK_BODY, add_dingo, camera_mount
 from sim.scenario import Scenario, check_geometry, corner_cuts
@@ -43,11 +45,23 @@ def person_appearances(scenario: Scenario, rng: np.random.Generator) -> dict:
     return done
 
 
+def check_jackets(scenario: Scenario, appearances: dict, source: str) -> None:
+    """ConfigError for a person with jacket events whose final clothes have no jacket."""
+    for i, person in enumerate(scenario.people):
+        if appearances[person.name].jacket is None and any(isinstance(e, JacketEvent) for e in person.events):
+            whose = f"the clothes she takes from {person.like!r} have none" if person.like \
+                else "appearance.jacket is null"
+            raise ConfigError(source, f"people[{i}].events", f"jacket events need a jacket; {whose}")
+
+
 class World:
     """A compiled scene and its runtime parts. ``scenario`` must be resolved (no Uniform)."""
 
     def __init__(self, scenario: Scenario, source: str, seed: int):
         self.scenario = scenario
+        rng = np.random.default_rng([seed, 0xA99])
+        self.appearances = person_appearances(scenario, rng)  # name -> resolved clothes
+        check_jackets(scenario, self.appearances, source)
         spec = mujoco.MjSpec()
         spec.modelname = "mpf_world"
         spec.option.timestep = scenario.physics.timestep
@@ -56,8 +70,6 @@ class World:
         check_geometry(scenario, self.layout, source)
         add_dingo(spec, scenario.robot)
         add_camera(spec, CAMERA_LINK_BODY, scenario.camera)
-        rng = np.random.default_rng([seed, 0xA99])
-        self.appearances = person_appearances(scenario, rng)  # name -> resolved clothes
         for person in scenario.people:
             add_person(spec, person, self.appearances[person.name])
         self.model = spec.compile()

@@ -6,7 +6,7 @@ import numpy as np
 
 from mpf.types import Pose2D
 from sim.humans.body import HIP_Z, BodyDims
-from sim.humans.config import Appearance, JacketEvent, PersonConfig
+from sim.humans.config import Appearance, PersonConfig
 from sim.humans.figure import (COLLISION_BODY, JACKET_FLAG, JACKET_SUFFIX, mocap_bodies, parts,
                                prefix, segment_poses, world_poses)
 from sim.humans.gait import Gait
@@ -36,8 +36,6 @@ def add_person(spec: mujoco.MjSpec, cfg: PersonConfig, appearance: Appearance) -
     Visual geoms: group 2, no contacts; one collision geom: group 3, contype 2,
     conaffinity 0, on the root / torso body. All names start with person/<name>/.
     """
-    if appearance.jacket is None and any(isinstance(e, JacketEvent) for e in cfg.events):
-        raise ValueError(f"person {cfg.name!r} has jacket events but no jacket colour")
     pre = prefix(cfg.name)
     dims = BodyDims(float(cfg.height), float(cfg.shoulder_width))
     start = Pose2D(float(cfg.start.x), float(cfg.start.y), float(cfg.start.yaw))

@@ -79,12 +79,6 @@ def test_bad_person_configs_are_rejected(fields, message):
         person(**fields)
 
 
-def test_jacket_event_needs_a_jacket():
-    cfg = person(events=[dict(at=1.0, jacket=True)])
-    with pytest.raises(ValueError, match="no jacket colour"):
-        add_person(mujoco.MjSpec(), cfg, cfg.appearance)
-
-
 # --- scripted motion -------------------------------------------------------------------
 
 @pytest.mark.parametrize("speed, scale", [(1.2, 1.0), (0.8, 1.0), (1.0, 1.4)])

@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mpf.configio import ConfigError
 from mpf.types import Command
 from sim.camera import Renderer
 from sim.groundtruth import label_image, visible_boxes
@@ -43,6 +44,20 @@ def test_builtin_scene_steps_two_seconds_of_random_commands_without_warnings(nam
         world.step(10)
     assert world.warnings() == {}
     assert np.isfinite(world.data.qpos).all()
+
+
+@pytest.mark.parametrize("people, field, says", [
+    ([scenes.person("p", 3.0, 0.0, events=[{"at": 1.0, "jacket": True}])],
+     "people[0].events", "appearance.jacket is null"),
+    ([scenes.person("p", 3.0, 0.0), scenes.person("q", 4.0, 1.0, like="p", similarity=0.9,
+                                                  events=[{"at": 1.0, "jacket": False}])],
+     "people[1].events", "the clothes she takes from 'p' have none"),
+])
+def test_jacket_events_without_a_jacket_are_a_config_error_naming_the_field(tmp_path, people, field, says):
+    with pytest.raises(ConfigError) as caught:
+        build(tmp_path, scenes.scenario(people))
+    assert str(caught.value).startswith(f"{tmp_path / 'scene.yaml'}: {field}: ")
+    assert says in str(caught.value)
 
 
 def test_camera_renders_points_where_the_pinhole_model_puts_them(tmp_path):
