@@ -35,6 +35,12 @@ class OpenParams:
                                                           range=(0.1, 3.0)))
 
 
+DEFAULT_OPENINGS = (Opening(6.0, "left"), Opening(11.0, "right"), Opening(15.5, "left", width=2.5))
+DEFAULT_PILLARS = ((4.0, -0.8), (8.5, 0.8), (13.0, -0.8))
+"""The corridor's doorways and pillars unless a scene lists its own: laid out for the
+default 20 m x 2.5 m corridor."""
+
+
 @dataclass(frozen=True)
 class CorridorParams:
     """`corridor`: a straight corridor along +x with side doorways and pillars."""
@@ -46,11 +52,9 @@ class CorridorParams:
     start_behind: float = field(default=2.0, metadata=dict(
         doc="distance from the near end wall to the origin", unit="m", range=(0.5, 10.0)))
     openings: tuple[Opening, ...] = field(
-        default=(Opening(6.0, "left"), Opening(11.0, "right"), Opening(15.5, "left", width=2.5)),
-        metadata=dict(doc="side doorways / T-junctions"))
+        default=DEFAULT_OPENINGS, metadata=dict(doc="side doorways / T-junctions"))
     pillars: tuple[tuple[float, float], ...] = field(
-        default=((4.0, -0.8), (8.5, 0.8), (13.0, -0.8)),
-        metadata=dict(doc="pillar centres (x, y)", unit="m"))
+        default=DEFAULT_PILLARS, metadata=dict(doc="pillar centres (x, y)", unit="m"))
     pillar_radius: float = field(default=0.2, metadata=dict(doc="pillar radius", unit="m",
                                                             range=(0.05, 1.0)))
 
@@ -61,13 +65,20 @@ class CorridorParams:
             for lo, hi in spans:
                 if lo < x0 + 0.3 or hi > x1 - 0.3:
                     raise ValueError(f"opening [{lo:g}, {hi:g}] m is not inside the corridor "
-                                     f"x range [{x0:g}, {x1:g}] m (0.3 m from the ends)")
+                                     f"x range [{x0:g}, {x1:g}] m (0.3 m from the ends)"
+                                     + self._default_hint("openings", self.openings == DEFAULT_OPENINGS))
             for (_, hi), (lo, _) in zip(spans, spans[1:]):
                 if lo < hi + 0.4:
                     raise ValueError(f"{side} openings overlap or are closer than 0.4 m near x = {lo:g} m")
         for px, py in self.pillars:
             if not (x0 < px < x1 and abs(py) + self.pillar_radius < self.width / 2):
-                raise ValueError(f"pillar at ({px:g}, {py:g}) m is not inside the corridor")
+                raise ValueError(f"pillar at ({px:g}, {py:g}) m is not inside the corridor"
+                                 + self._default_hint("pillars", self.pillars == DEFAULT_PILLARS))
+
+    @staticmethod
+    def _default_hint(name: str, is_default: bool) -> str:
+        return (f"; it is one of the default {name}, laid out for the default 20 m x 2.5 m corridor: "
+                f"set {name}: [] or list your own") if is_default else ""
 
 
 @dataclass(frozen=True)

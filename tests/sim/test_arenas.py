@@ -199,6 +199,20 @@ def test_config_validation_and_resolution():
                                                               {"x": 6, "side": "left"}]}}, "s.yaml")
 
 
+@pytest.mark.parametrize("corridor, says", [
+    ({"length": 10}, "opening [14.25, 16.75] m is not inside the corridor x range [-2, 8] m (0.3 m from the ends); "
+                     "it is one of the default openings"),
+    ({"length": 10, "openings": []}, "pillar at (8.5, 0.8) m is not inside the corridor; it is one of the default pillars"),
+])
+def test_a_default_doorway_or_pillar_outside_a_short_corridor_says_it_is_a_default(corridor, says):
+    with pytest.raises(configio.ConfigError) as caught:
+        configio.load(ArenaConfig, {"type": "corridor", "corridor": corridor}, "scene.yaml", "arena")
+    assert says in str(caught.value) and "set " in str(caught.value)
+    with pytest.raises(configio.ConfigError) as own:  # a listed one is the user's own: no hint
+        configio.load(ArenaConfig, {"corridor": {"length": 10, "openings": [], "pillars": [[9.0, 0.0]]}}, "s.yaml")
+    assert "default" not in str(own.value)
+
+
 def test_start_must_be_clear():
     cfg = ArenaConfig(type="corridor", corridor=CorridorParams(pillars=((0.3, 0.0),)))
     with pytest.raises(ValueError, match="arena/pillar_0"):
