@@ -104,7 +104,7 @@ def draw_plot(groundtruth: dict[str, np.ndarray], frames: dict[str, np.ndarray] 
     ax.plot(t, true, color="k", label="true")
     if frames is not None:
         odom = {ti: i for i, ti in enumerate(t)}
-        at = np.array([odom.get(ti, -1) for ti in frames["t"]])
+        at = np.array([odom.get(ti, -1) for ti in frames["t"]], dtype=int)
         ok = at >= 0
         est = np.hypot(frames["target_x"][ok] - gt["odom_x"][at[ok]], frames["target_y"][ok] - gt["odom_y"][at[ok]])
         ax.plot(frames["t"][ok], est, ".", color="tab:blue", ms=3, label="estimated")

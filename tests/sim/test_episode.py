@@ -70,6 +70,16 @@ def test_a_pipeline_run_plots_its_estimates_and_choices(tmp_path, capsys):
     assert not list(out.glob("*.tmp"))
 
 
+def test_a_pipeline_run_that_never_gets_a_frame_still_plots(tmp_path):
+    """The camera's latency outlasts the run: frames.csv holds its header alone."""
+    scene = scenes.write(tmp_path, scenes.scenario([scenes.person("p", 2.0, 0.0)], duration=0.5,
+                                                   camera={"latency": 1.0}))
+    out = tmp_path / "out"
+    assert run([scene, "--out", out, "--pipeline", "WIDTH_GRR"]) == 0
+    assert len(read_rows(out / "frames.csv")) == 0 and len(read_rows(out / "groundtruth.csv")) == 8
+    assert png_size(out / "plot.png") == SIZE_PX
+
+
 def test_a_second_run_into_the_same_folder_needs_overwrite(tmp_path, capsys):
     out = tmp_path / "out"
     assert run(["default", "--out", out, "--seconds", 0.5]) == 0
