@@ -152,6 +152,18 @@ def _inside(hit: str, margin: float) -> str:
     return f"is inside {hit} (or within {margin:g} m of it)"
 
 
+def _field(s: Scenario, person: int, step: int | None = None) -> str:
+    """The scenario field a person's start (``step`` None) or path step ``step`` comes
+    from: ``people[i]...``, or ``faults.cut_in...`` for the person a cut-in adds (last;
+    her path: wait, via..., approach, hold, via reversed..., back to start)."""
+    if s.faults.cut_in is None or person < len(s.people) - 1:
+        return f"people[{person}].start" if step is None else f"people[{person}].path[{step}].to"
+    via = len(s.faults.cut_in.via)
+    if step is None or step == 2 * via + 3:
+        return "faults.cut_in.start"
+    return f"faults.cut_in.via[{step - 1 if step <= via else 2 * via + 2 - step}]"
+
+
 def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
     """Start poses and waypoints of a resolved scenario must be clear of obstacles."""
     start = np.array([s.robot.start.x, s.robot.start.y])
@@ -162,13 +174,13 @@ def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
         here = np.array([person.start.x, person.start.y])
         hit = layout.contains_obstacle(here, PERSON_CLEARANCE)
         if hit:
-            raise ConfigError(source, f"people[{i}].start",
+            raise ConfigError(source, _field(s, i),
                               f"({here[0]:.2f}, {here[1]:.2f}) {_inside(hit, PERSON_CLEARANCE)}")
         for j, step in enumerate(person.path):
             if not hasattr(step, "to"):
                 continue
             there = np.array(step.to)
-            where = f"people[{i}].path[{j}].to"
+            where = _field(s, i, j)
             hit = layout.contains_obstacle(there, PERSON_CLEARANCE)
             if hit:
                 raise ConfigError(source, where, f"[{there[0]:.2f}, {there[1]:.2f}] {_inside(hit, PERSON_CLEARANCE)}")

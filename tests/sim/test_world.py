@@ -1,6 +1,7 @@
 """Whole-world checks: every built-in scene, the camera against the pinhole model,
 people as the camera sees them."""
 import math
+import re
 from pathlib import Path
 
 import mujoco
@@ -58,6 +59,17 @@ def test_jacket_events_without_a_jacket_are_a_config_error_naming_the_field(tmp_
         build(tmp_path, scenes.scenario(people))
     assert str(caught.value).startswith(f"{tmp_path / 'scene.yaml'}: {field}: ")
     assert says in str(caught.value)
+
+
+@pytest.mark.parametrize("cut_in, field", [
+    ({"at": 1.0, "start": [1.0, 6.0]}, "faults.cut_in.start"),
+    ({"at": 1.0, "start": [1.0, -2.0], "via": [[2.0, -3.0], [1.0, 9.0]]}, "faults.cut_in.via[1]"),
+])
+def test_a_cut_in_off_the_floor_is_named_by_its_fault_field_not_by_a_person_the_file_lacks(tmp_path, cut_in, field):
+    data = scenes.scenario([scenes.person("p", 3.0, 0.0)], arena={"type": "open", "open": {"size": 10.0}},
+                           faults={"cut_in": cut_in})
+    with pytest.raises(ConfigError, match=rf"^{tmp_path / 'scene.yaml'}: {re.escape(field)}: .* off the arena's floor"):
+        build(tmp_path, data)
 
 
 def test_camera_renders_points_where_the_pinhole_model_puts_them(tmp_path):
