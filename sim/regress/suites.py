@@ -113,6 +113,8 @@ def _check_episodes(suite: Suite, source: str, path: str) -> None:
             for j, fault in enumerate(episode.faults):
                 load_scenario(episode.scenario, *fault_overlay(episode, j, source, where))
         except ConfigError as exc:
+            if exc.source == source:  # about this entry's own fields: already says where
+                raise
             raise ConfigError(source, where, str(exc)) from None
         if episode.seconds is not None and episode.seconds <= scenario.follow.start_after:
             raise ConfigError(source, f"{where}.seconds", f"{episode.seconds} is not allowed; the scenario "
