@@ -102,7 +102,8 @@ def run_episode(scenario_name: str, out: Path, seconds: float | None = None, see
     half_width = float(np.abs(world.robot.footprint_polygon(Pose2D(0.0, 0.0, 0.0))[:, 1]).max()) + BODY_RADIUS
     loop, detect = sim_follow_loop(world, seed, pipeline, robot_config)  # loads weights: bad files fail here
     episode = Episode(world, seed, duration, robot_config.rate, loop, detect, scenario.follow.start_after)
-    safety = SafetyMetrics(half_width, episode.robot.blackouts)
+    # a burst that would begin after the end (the run cut short by --seconds) is not scored
+    safety = SafetyMetrics(half_width, [w for w in episode.robot.blackouts if w[0] < duration])
     scoring = PipelineMetrics(world.target_index, scenario.detector, scenario.camera.resolution[1])
     stage_timing = StageTiming()
     prepare_output(out, overwrite)

@@ -80,6 +80,16 @@ def test_a_pipeline_run_that_never_gets_a_frame_still_plots(tmp_path):
     assert png_size(out / "plot.png") == SIZE_PX
 
 
+def test_a_blackout_after_the_end_of_a_shortened_run_is_not_scored(tmp_path):
+    """Cut short by --seconds before its burst, the run saw no blackout: none to stop for."""
+    scene = scenes.write(tmp_path, scenes.scenario([scenes.person("p", 2.0, 0.0)], duration=5.0,
+                                                   faults={"blackouts": [{"at": 3.0, "duration": 1.0}]}))
+    out = tmp_path / "out"
+    assert run([scene, "--out", out, "--seconds", 1.0]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["blackouts"] == 0 and metrics["blackout_stop_latency_s"] is None
+
+
 def test_a_second_run_into_the_same_folder_needs_overwrite(tmp_path, capsys):
     out = tmp_path / "out"
     assert run(["default", "--out", out, "--seconds", 0.5]) == 0
