@@ -43,6 +43,11 @@ class FeatureConfig:
     sim_reid: SimReidConfig = field(
         default_factory=SimReidConfig, metadata=dict(doc="used when kind is sim_reid"))
 
+    def __post_init__(self):
+        if self.kind == "deepsort_resnet" and self.deepsort_resnet.checkpoint is None:
+            raise ValueError("kind deepsort_resnet needs deepsort_resnet.checkpoint: your ckpt.t7 "
+                             "(no weights ship with it)")
+
 
 def make_feature_extractor(cfg: FeatureConfig) -> FeatureExtractor:
     """The extractor ``cfg.kind`` names, built from its sub-config."""
