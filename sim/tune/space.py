@@ -57,7 +57,7 @@ class ParamRange:
     def contains(self, value: Any) -> bool:
         if self.kind == "categorical":
             return value in self.choices
-        return self.low <= value <= self.high
+        return value is not None and self.low <= value <= self.high
 
     def describe(self) -> str:
         if self.kind == "categorical":

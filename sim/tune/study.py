@@ -27,7 +27,9 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
+from mpf.backends.ros.config import RobotNodeConfig
 from mpf.configio import ConfigError
+from mpf.controller.follow import effective_limits
 from mpf.pipeline import PipelineConfig
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import COMPONENTS, components, cost, full_traces, state_traces
@@ -112,6 +114,18 @@ def parameter_values(config: PipelineConfig, paths: list[str]) -> dict[str, Any]
     return values
 
 
+def baseline_values(config: PipelineConfig, paths: list[str]) -> dict[str, Any]:
+    """The values of dotted ``paths`` that ``config`` runs with: its own, and for a controller
+    limit left null (meaning the robot's), the robot's limit of the tuning episodes."""
+    values = parameter_values(config, paths)
+    limits = effective_limits(config.controller, RobotNodeConfig().safety)
+    for path, value in values.items():
+        group, _, name = path.rpartition(".")
+        if value is None and group == "controller" and hasattr(limits, name):
+            values[path] = getattr(limits, name)
+    return values
+
+
 def _fingerprint(settings: TuneSettings) -> dict:
     """What the objective depends on; a study refuses to resume under other settings."""
     return {"scenarios": list(settings.scenarios), "mode": settings.mode, "seeds": settings.seeds,
@@ -134,7 +148,7 @@ def open_study(settings: TuneSettings) -> optuna.Study:
         stored = study.user_attrs.get("settings")
         if stored is None:
             study.set_user_attr("settings", fingerprint)
-            base = parameter_values(settings.base(), [p.path for p in settings.space.params])
+            base = baseline_values(settings.base(), [p.path for p in settings.space.params])
             inside = {p.path: base[p.path] for p in settings.space.params if p.contains(base[p.path])}
             study.enqueue_trial(inside, user_attrs={"baseline": True})
     if stored is not None and stored != fingerprint:

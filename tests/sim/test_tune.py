@@ -10,13 +10,14 @@ import pytest
 import yaml
 from optuna.trial import TrialState
 
+from mpf.backends.ros.config import RobotNodeConfig
 from mpf.cli import EXIT_BAD_INPUT, main
 from mpf.configio import ConfigError
 from mpf.variants import load_pipeline_config
 from sim.tune.objective import EpisodeTrace, ObjectiveWeights, components, cost
 from sim.tune.report import DEFAULT_PARAMS, tune
 from sim.tune.space import load_space
-from sim.tune.study import TuneSettings, open_study
+from sim.tune.study import TuneSettings, baseline_values, open_study
 from tests.sim import scenes
 
 RANGES = {"parameters": {"controller.distance_pid.kp": {"low": 0.1, "high": 3.0},
@@ -92,6 +93,21 @@ def test_resuming_with_other_settings_is_refused(settings):
     open_study(settings(1))
     with pytest.raises(ConfigError, match="other settings \\(seeds\\)"):
         open_study(settings(1, seeds=2))
+
+
+def test_a_fresh_study_of_the_default_ranges_starts_from_the_default_config(tmp_path):
+    """Its first trial is the base config: every default range holds the value it runs with,
+    and a controller limit left null stands for the robot's."""
+    space = load_space(DEFAULT_PARAMS)
+    base = load_pipeline_config("WIDTH_GRR")
+    assert base.controller.max_acc_v is None
+    values = baseline_values(base, [p.path for p in space.params])
+    assert values["controller.max_acc_v"] == RobotNodeConfig().safety.max_acc_v
+    assert all(p.contains(values[p.path]) for p in space.params)
+    study = open_study(TuneSettings(study="fresh", scenarios=("default",), trials=1, space=space,
+                                    storage=tmp_path / "tune"))
+    first = study.get_trials(states=(TrialState.WAITING,))[0]
+    assert first.user_attrs == {"baseline": True} and set(first.system_attrs["fixed_params"]) == set(values)
 
 
 def test_episode_cost_formula():
