@@ -175,7 +175,7 @@ Event = Union[JacketEvent, SpeedEvent]
 class PersonConfig:
     """One scripted person (the target or a distractor)."""
 
-    name: str = field(metadata=dict(doc="unique name; MuJoCo names get prefix person/<name>/"))
+    name: str = field(metadata=dict(doc="unique name, without / or , (MuJoCo names get prefix person/<name>/)"))
     body: Literal["cylinder", "mesh"] = field(default="mesh", metadata=dict(
         doc="cylinder = the paper's vertical cylinder; mesh = articulated walking figure"))
     height: float | Uniform = field(default=1.70, metadata=dict(
@@ -205,9 +205,9 @@ class PersonConfig:
             "she can, stepping around the robot and the other people (sim/humans/crowd.py)"))
 
     def __post_init__(self):
-        if not self.name or "/" in self.name or self.name.strip() != self.name:
-            raise ValueError(f"person name {self.name!r} must be non-empty, without '/' "
-                             "or surrounding spaces")
+        if not self.name or "/" in self.name or "," in self.name or self.name.strip() != self.name:
+            raise ValueError(f"person name {self.name!r} must be non-empty, without '/' (MuJoCo names), "
+                             "',' (bags list the names comma-separated) or surrounding spaces")
         if self.like == self.name:
             raise ValueError(f"person {self.name!r} cannot be a look-alike of itself")
         if self.loop and not any(isinstance(s, (WalkTo, Wait, ApproachRobot))

@@ -22,7 +22,7 @@ DT = 0.02
 
 
 def person(**fields) -> PersonConfig:
-    return load(PersonConfig, dict(name="p", **fields), "test")
+    return load(PersonConfig, {"name": "p", **fields}, "test")
 
 
 def run(cfg: PersonConfig, duration: float, robot=(100.0, 100.0)):
@@ -73,6 +73,9 @@ def test_yaml_person_validates_and_discriminates_steps():
     (dict(appearance=dict(bottom=[0.2, 1.5, 0.0])), "out of range"),
     (dict(loop=True), "loop"),
     (dict(like="p"), "look-alike of itself"),
+    (dict(name="a/b"), "without '/'"),
+    (dict(name="ana, bo"), "',' \\(bags list"),
+    (dict(name=" p"), "surrounding spaces"),
 ])
 def test_bad_person_configs_are_rejected(fields, message):
     with pytest.raises(ConfigError, match=message):
