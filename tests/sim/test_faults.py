@@ -2,6 +2,7 @@
 hand-made logs, bad fault options, and the fault suites' files."""
 from __future__ import annotations
 
+import re
 import csv
 import json
 import math
@@ -208,11 +209,14 @@ def test_an_unknown_fault_in_a_suite_names_the_field(tmp_path):
     path = tmp_path / "suites.yaml"
     path.write_text(yaml.safe_dump({"suites": {"s": {"episodes": [
         {"scenario": "default", "variant": "WIDTH_GRR", "seeds": [0], "faults": ["nope"]}]}}}))
-    with pytest.raises(ConfigError, match=r"suites.s.episodes\[0\]: .*faults\[0\]: unknown fault 'nope'"):
+    with pytest.raises(ConfigError) as caught:  # the file and the field, once
         load_suite("s", path)
+    assert str(caught.value).startswith(f"{path}: suites.s.episodes[0].faults[0]: unknown fault 'nope'")
+    assert str(caught.value).count(str(path)) == 1
     path.write_text(yaml.safe_dump({"suites": {"s": {"episodes": [
         {"scenario": "close_range", "variant": "WIDTH_GRR", "seeds": [0], "faults": ["cut_in"]}]}}}))
-    with pytest.raises(ConfigError, match="overlays only for default"):
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(path))}: suites.s.episodes\[0\].faults\[0\]: "
+                                          "this fault has overlays only for default, not 'close_range'$"):
         load_suite("s", path)
 
 

@@ -79,17 +79,6 @@ def test_bad_suite_file_names_the_field(tmp_path, episode, field):
         load_suite("s", path)
 
 
-def test_a_fault_without_an_overlay_for_the_scene_is_named_once_by_file_and_field(tmp_path):
-    path = tmp_path / "suites.yaml"
-    path.write_text(yaml.safe_dump({"suites": {"s": {"episodes": [
-        {"scenario": "room", "variant": "oracle", "seeds": [0], "faults": ["cut_in"]}]}}}))
-    with pytest.raises(ConfigError) as caught:
-        load_suite("s", path)
-    message = str(caught.value)
-    assert message.startswith(f"{path}: suites.s.episodes[0].faults[0]: this fault has overlays only for ")
-    assert message.count(str(path)) == 1
-
-
 def test_committed_suites_are_valid():
     assert load_suite("smoke").episodes and load_suite("default").episodes
     assert set(load_baseline()) >= {"smoke", "default"}
