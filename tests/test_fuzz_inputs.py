@@ -137,7 +137,10 @@ TAGS = [f'!!python/object/apply:os.system ["touch {MARKER}"]',
         "!!python/name:os.system ''", "!!python/module:os ''", "!mpf/custom {a: 1}",
         '!!python/object:pathlib.Path {}']
 WHOLE_FILES = [b"", b"   \n", b"# only a comment\n", b"~\n", b"- a\n- b\n", b"42\n", b"just words\n",
-               b"[" * 5000 + b"]" * 5000, b"[" * 4000 + b"]" * 4000, b"- " * 4000 + b"x\n", b"a: [1, 2\n", b"a: {b: 1\n", b"\t- tab\n", b"a: b: c\n"]
+               b"- " * 4200 + b"x\n", b"[" * 4000 + b"]" * 4000, b"- " * 4000 + b"x\n", b"a: [1, 2\n", b"a: {b: 1\n", b"\t- tab\n", b"a: b: c\n"]
+"""Whole files; the first deep one is longer than C_LOADER_MAX_CHARS, so the Python parser
+nests too deeply. In block style it gets there in 0.01 s; the flow-style "[" * 5000 takes
+1 s a parse and is kept in test_inputs_that_once_crashed_hung_or_slipped_through."""
 
 
 def paths(node, here=()):
