@@ -14,7 +14,8 @@ from tests.sim import scenes
 
 
 def robot_for(tmp_path, seconds=2.0, **camera) -> SimRobot:
-    data = scenes.scenario([scenes.person("p", 3.0, 0.0)], camera=camera)
+    """A robot whose camera renders 160x90 frames: these tests time the frames, not their pixels."""
+    data = scenes.scenario([scenes.person("p", 3.0, 0.0)], camera={"resolution": [160, 90], **camera})
     scenario, source = load_scenario(str(scenes.write(tmp_path, data)))
     world = World(resolve_scenario(scenario, 0), source, 0)
     return SimRobot(world, seed=0, duration=seconds)
