@@ -2,11 +2,17 @@
 import json
 
 from mpf.cli import main
+from tests.sim import scenes
 
 
 def test_bench_without_argument_runs_both_and_writes_the_ratios(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--seconds", "0.5", "--json", str(out)]) == 0
+    # one walking cylinder at 320x180: each of the six pinned children builds and renders
+    # it in a fraction of the default scenario's time (the test checks how the figures relate, not their size)
+    scene = scenes.write(tmp_path, scenes.scenario(
+        [scenes.person("p", 2.5, 0.0, body="cylinder", path=[{"to": [6.0, 0.0], "speed": 0.8}])],
+        camera={"resolution": [320, 180]}))
+    assert main(["bench", "--scenario", str(scene), "--seconds", "0.5", "--json", str(out)]) == 0
     figures = json.loads(out.read_text())
     assert set(figures) == {"sim", "pipeline"}
     sim, pipeline = figures["sim"], figures["pipeline"]
