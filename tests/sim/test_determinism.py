@@ -50,10 +50,23 @@ def read_csv(path) -> list[list[str]]:
         return list(csv.reader(f))
 
 
+@pytest.fixture(scope="module")
+def first_run(tmp_path_factory):
+    """The folder of the first in-process run of a kind, made once per test process: the
+    WIDTH_GRR one is compared with a second run here and with the run in another process."""
+    folders = {}
+
+    def get(kind: str, seconds: float) -> Path:
+        if (kind, seconds) not in folders:
+            folders[kind, seconds] = tmp_path_factory.mktemp(kind) / "first"
+            run(folders[kind, seconds], kind, seconds)
+        return folders[kind, seconds]
+    return get
+
+
 @pytest.mark.parametrize("kind, seconds", KINDS, ids=[k for k, _ in KINDS])
-def test_two_runs_give_identical_logs_and_metrics(tmp_path, kind, seconds):
-    first, second = tmp_path / "a", tmp_path / "b"
-    run(first, kind, seconds)
+def test_two_runs_give_identical_logs_and_metrics(tmp_path, first_run, kind, seconds):
+    first, second = first_run(kind, seconds), tmp_path / "b"
     run(second, kind, seconds)
     pipeline = kind != "oracle"
     names = DETERMINISTIC + (("frames.csv",) if pipeline else ())
@@ -82,9 +95,8 @@ def test_two_runs_give_identical_logs_and_metrics(tmp_path, kind, seconds):
     assert all(float(ms) >= 0 for ms in detect if ms) and any(detect)
 
 
-def test_a_run_in_another_process_gives_the_same_bytes(tmp_path):
-    here, there = tmp_path / "here", tmp_path / "there"
-    run(here, "WIDTH_GRR", 1.5)
+def test_a_run_in_another_process_gives_the_same_bytes(tmp_path, first_run):
+    here, there = first_run("WIDTH_GRR", 1.5), tmp_path / "there"
     env = dict(os.environ, PYTHONHASHSEED="12345", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     subprocess.run([sys.executable, "-m", "mpf", *run_args(there, "WIDTH_GRR", 1.5)], cwd=REPO, env=env,
                    check=True, stdout=subprocess.DEVNULL)
