@@ -124,7 +124,7 @@ def test_offset_tracker_measurements_fail_the_smoke_suite(tmp_path, capsys, monk
 def test_an_episode_that_raises_in_a_worker_fails_alone_and_the_report_is_written(tmp_path):
     suites, baseline = tmp_path / "suites.yaml", tmp_path / "baseline.yaml"
     suites.write_text(yaml.safe_dump({"suites": {"s": {"episodes": [
-        {"scenario": "default", "variant": "oracle", "seeds": [0, 1], "seconds": 2.0}]}}}))
+        {"scenario": "default", "variant": "oracle", "seeds": [0, 1], "seconds": 0.5}]}}}))
     loose = {"value": 0, "better": "lower", "margin": 100}
     baseline.write_text(yaml.safe_dump({"suites": {"s": [{"scenario": "default", "variant": "oracle",
                                                           "metrics": {"collisions": loose}}]}}))
@@ -133,7 +133,7 @@ def test_an_episode_that_raises_in_a_worker_fails_alone_and_the_report_is_writte
     (out / "episodes" / "default_oracle_s1").write_text("a file where the episode folder goes")
     run = run_suite("s", out, jobs=2, baseline_file=baseline, suites_file=suites, progress=False)
     first, second = run.results
-    assert first.passed and first.outcome.metrics["sim_seconds"] == pytest.approx(2.0, abs=0.1)
+    assert first.passed and first.outcome.metrics["sim_seconds"] == pytest.approx(0.5, abs=0.1)
     assert not second.passed and second.outcome.metrics is None
     assert second.outcome.error.startswith("FileExistsError: ") and "\n" not in second.outcome.error
     assert run.failures() == [f"default oracle seed 1: episode failed: {second.outcome.error}"]
