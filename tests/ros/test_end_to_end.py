@@ -21,13 +21,13 @@ from pathlib import Path
 
 import pytest
 
-SECONDS = 17.5
+SECONDS = 13.0
 """Sim seconds of the run (real time: each one is a wall second). It was 25.5 with 20 s of
-following; 12 s keep the same following thresholds with room (that run had 335 target
-points and a 14.4 m path, about 190 and 8 m by 12 s)."""
-E_STOP_ON, E_STOP_OFF = 12.0, 12.6
-CAMERA_OFF, CAMERA_ON = 14.5, 15.5
-SIGTERM_AT = 16.5
+following, then 17.5 with 12 s (226 target points and a 10.7 m path); 8 s before the
+e-stop keep the same following thresholds with room (the target walks from t = 2 s)."""
+E_STOP_ON, E_STOP_OFF = 8.0, 8.6
+CAMERA_OFF, CAMERA_ON = 10.0, 11.0
+SIGTERM_AT = 12.0
 RUN_TIMEOUT = 240.0
 """Wall seconds the whole run may take (about 30 s on an idle 2-core box)."""
 TICK = 1.0 / 20.0
@@ -121,7 +121,7 @@ def _zero_between(commands, start: float, end: float) -> bool:
 
 def check_following(run, min_seconds: float = SECONDS - 0.5, min_points: int = 100, min_path: float = 4.0):
     """The robot node found the target and drove after her; the defaults are this run's
-    (17.5 s), the roslaunch test passes those of its shorter run."""
+    (13 s), the roslaunch test passes those of its shorter run."""
     m = run["metrics"]
     assert m["sim_seconds"] >= min_seconds
     assert m["target_correct_ratio"] >= 0.95, m
