@@ -14,14 +14,17 @@ from mpf.tracker.track import Track
 
 
 class Mp4Writer:
-    """H.264 mp4 through the ffmpeg binary that imageio-ffmpeg ships; RGB frames."""
+    """H.264 mp4 through the ffmpeg binary that imageio-ffmpeg ships; RGB frames of
+    ``size`` (width, height) px, both even (yuv420p halves the colour planes). The video
+    keeps that size: imageio would otherwise rescale sizes not divisible by its
+    macro-block (a 160x90 camera came out 160x96, with a warning)."""
 
     def __init__(self, path: str | Path, fps: float, size: tuple[int, int]):
         import imageio_ffmpeg
 
         self._gen = imageio_ffmpeg.write_frames(
             str(path), size, fps=fps, codec="libx264", pix_fmt_in="rgb24",
-            output_params=["-preset", "veryfast", "-crf", "23"], macro_block_size=8,
+            output_params=["-preset", "veryfast", "-crf", "23"], macro_block_size=2,
             ffmpeg_log_level="error")
         self._gen.send(None)
 
