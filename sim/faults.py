@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from mpf.configio import Uniform
 from mpf.types import Odometry, Pose2D
 from sim.humans import ApproachRobot, PersonConfig, StartPose, Wait, WalkTo
+from sim.humans.config import Step
 
 
 @dataclass(frozen=True)
@@ -77,17 +78,26 @@ def in_blackout(windows: list[tuple[float, float]], t: float) -> bool:
     return any(start - 1e-9 <= t < end - 1e-9 for start, end in windows)
 
 
+def _cut_in_steps(cut: CutIn) -> list[tuple[Step, str | None]]:
+    """The cut-in's path (wait, walk in, approach the robot, hold, walk back the same way),
+    each step with the ``faults.cut_in`` field it walks to (None: no waypoint)."""
+    there = [(WalkTo(tuple(map(float, p)), cut.speed), f"faults.cut_in.via[{k}]") for k, p in enumerate(cut.via)]
+    return ([(Wait(cut.at), None)] + there + [(ApproachRobot(cut.approach, cut.speed), None), (Wait(cut.hold), None)]
+            + there[::-1] + [(WalkTo(tuple(cut.start), cut.speed), "faults.cut_in.start")])
+
+
 def cut_in_person(cut: CutIn, target: str) -> PersonConfig:
-    """The scripted look-alike of a cut-in: wait, walk in, approach the robot, hold,
-    walk back the same way."""
-    there = [tuple(map(float, p)) for p in cut.via]
-    first = there[0] if there else None
+    """The scripted look-alike of a cut-in, facing her first waypoint."""
+    first = tuple(map(float, cut.via[0])) if cut.via else None
     yaw = 0.0 if first is None else math.atan2(first[1] - cut.start[1], first[0] - cut.start[0])
-    path = ([Wait(cut.at)] + [WalkTo(p, cut.speed) for p in there]
-            + [ApproachRobot(cut.approach, cut.speed), Wait(cut.hold)]
-            + [WalkTo(p, cut.speed) for p in reversed(there)] + [WalkTo(tuple(cut.start), cut.speed)])
     return PersonConfig(name=cut.name, like=target, similarity=cut.similarity,
-                        start=StartPose(float(cut.start[0]), float(cut.start[1]), yaw), path=tuple(path))
+                        start=StartPose(float(cut.start[0]), float(cut.start[1]), yaw),
+                        path=tuple(step for step, _ in _cut_in_steps(cut)))
+
+
+def cut_in_fields(cut: CutIn) -> tuple[str | None, ...]:
+    """Per step of ``cut_in_person``'s path, the scenario field its waypoint comes from."""
+    return tuple(where for _, where in _cut_in_steps(cut))
 
 
 class DriftedOdometry:

@@ -18,7 +18,7 @@ from sim.arenas import ArenaConfig, ArenaLayout
 from sim.arenas.layout import OUTSIDE
 from sim.camera import CameraConfig
 from sim.detector import DetectorNoise
-from sim.faults import FaultsConfig, cut_in_person
+from sim.faults import FaultsConfig, cut_in_fields, cut_in_person
 from sim.humans import PersonConfig
 from sim.humans.config import StartPose, Step, WalkTo
 from sim.humans.motion import CORNER_CUT, corner_arc, corner_into
@@ -154,14 +154,10 @@ def _inside(hit: str, margin: float) -> str:
 
 def _field(s: Scenario, person: int, step: int | None = None) -> str:
     """The scenario field a person's start (``step`` None) or path step ``step`` comes
-    from: ``people[i]...``, or ``faults.cut_in...`` for the person a cut-in adds (last;
-    her path: wait, via..., approach, hold, via reversed..., back to start)."""
+    from: ``people[i]...``, or ``faults.cut_in...`` for the person a cut-in adds (the last)."""
     if s.faults.cut_in is None or person < len(s.people) - 1:
         return f"people[{person}].start" if step is None else f"people[{person}].path[{step}].to"
-    via = len(s.faults.cut_in.via)
-    if step is None or step == 2 * via + 3:
-        return "faults.cut_in.start"
-    return f"faults.cut_in.via[{step - 1 if step <= via else 2 * via + 2 - step}]"
+    return "faults.cut_in.start" if step is None else cut_in_fields(s.faults.cut_in)[step]
 
 
 def check_geometry(s: Scenario, layout: ArenaLayout, source: str) -> None:
